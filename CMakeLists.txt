@@ -25,15 +25,19 @@ if(CHETAYEV_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# The library: the core (src/) and the integrators, one file per family.
-file(GLOB CH_CORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.c)
-file(GLOB CH_METHOD_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/integrators/*.c)
-set(CH_LIB_SOURCES ${CH_CORE_SOURCES} ${CH_METHOD_SOURCES})
+# The library, in layers (docs/design.md): the core (src/core/), the methods (src/methods/, one
+# file per family) and the models (src/models/NAME/). No layer includes one above it.
+file(GLOB CH_CORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/core/*.c)
+file(GLOB CH_METHOD_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/methods/*.c)
+file(GLOB CH_MODEL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/models/*/*.c)
+set(CH_LIB_SOURCES ${CH_CORE_SOURCES} ${CH_METHOD_SOURCES} ${CH_MODEL_SOURCES})
+set(CH_PRIVATE_INCLUDE_DIRS ${PROJECT_SOURCE_DIR}/src/core ${PROJECT_SOURCE_DIR}/src/methods
+    ${PROJECT_SOURCE_DIR}/src/models/rigid_body)
 
 add_library(chetayev_objects OBJECT ${CH_LIB_SOURCES})
 target_include_directories(chetayev_objects
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/integrators)
+  PRIVATE ${CH_PRIVATE_INCLUDE_DIRS})
 target_compile_options(chetayev_objects PRIVATE ${CH_WARNINGS})
 target_link_libraries(chetayev_objects PUBLIC PkgConfig::INIH)
 
@@ -54,15 +58,15 @@ add_library(chetayev::chetayev ALIAS chetayev_static)
 add_library(chetayev::chetayev_shared ALIAS chetayev_shared)
 
 # The command-line program.
-file(GLOB CH_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.c
-     ${PROJECT_SOURCE_DIR}/bench/*.c)
+file(GLOB CH_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/cli/*.c
+     ${PROJECT_SOURCE_DIR}/apps/bench/*.c)
 add_executable(chetayev_cli ${CH_CLI_SOURCES})
 set_target_properties(chetayev_cli PROPERTIES OUTPUT_NAME chetayev)
-target_include_directories(chetayev_cli PRIVATE ${PROJECT_SOURCE_DIR}/src
-                           ${PROJECT_SOURCE_DIR}/bench)
+target_include_directories(chetayev_cli PRIVATE ${CH_PRIVATE_INCLUDE_DIRS}
+                           ${PROJECT_SOURCE_DIR}/apps/cli ${PROJECT_SOURCE_DIR}/apps/bench)
 target_compile_options(chetayev_cli PRIVATE ${CH_WARNINGS})
 target_link_libraries(chetayev_cli PRIVATE chetayev::chetayev)
-include(bench/peers.cmake OPTIONAL)
+include(apps/bench/peers.cmake OPTIONAL)
 
 # The README's example program, compiled so that it cannot go stale.
 add_executable(example_heavy_top examples/heavy_top.c)

@@ -4,7 +4,7 @@ pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 file(GLOB CH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
 add_library(ch_testutil STATIC testutil.c)
 target_include_directories(ch_testutil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
-                           ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/integrators)
+                           ${CH_PRIVATE_INCLUDE_DIRS})
 target_compile_options(ch_testutil PRIVATE ${CH_WARNINGS})
 target_link_libraries(ch_testutil PUBLIC chetayev::chetayev PkgConfig::CMOCKA)
 foreach(src ${CH_TEST_SOURCES})

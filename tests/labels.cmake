@@ -1,12 +1,12 @@
 # Per-test properties: labels (`long` for the slow ones) and the checkers' _fail twins.
 set_tests_properties(test_checker_fail PROPERTIES WILL_FAIL TRUE)
 set_tests_properties(test_splitting_long_axes test_splitting_long_exact PROPERTIES LABELS "long")
-# The bench's error measures are unit-tested from their sources (bench/*.c is otherwise
+# The bench's error measures are unit-tested from their sources (apps/bench/*.c is otherwise
 # compiled into the program only).
 if(TARGET test_bench)
-  target_sources(test_bench PRIVATE ${PROJECT_SOURCE_DIR}/bench/metrics.c
-                 ${PROJECT_SOURCE_DIR}/bench/fused.c)
-  target_include_directories(test_bench PRIVATE ${PROJECT_SOURCE_DIR}/bench)
+  target_sources(test_bench PRIVATE ${PROJECT_SOURCE_DIR}/apps/bench/metrics.c
+                 ${PROJECT_SOURCE_DIR}/apps/bench/fused.c)
+  target_include_directories(test_bench PRIVATE ${PROJECT_SOURCE_DIR}/apps/bench)
 endif()
 # `chetayev bench --smoke`: every method gives finite figures and its order's slope.
 add_test(NAME bench_smoke COMMAND $<TARGET_FILE:chetayev_cli> bench --smoke

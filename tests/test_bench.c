@@ -1,5 +1,5 @@
-/* The benchmark's measures (bench/metrics.c), its hand-written right-hand side (bench/model.h)
- * and its fused kernels (bench/fused.c): the figures `chetayev bench` prints are only as good
+/* The benchmark's measures (apps/bench/metrics.c), its hand-written right-hand side (apps/bench/model.h)
+ * and its fused kernels (apps/bench/fused.c): the figures `chetayev bench` prints are only as good
  * as these. */
 #include <math.h>
 #include <string.h>

@@ -1,5 +1,5 @@
 /* Jacobi elliptic functions, Carlson's integrals, Legendre's F and Pi, and the exact Euler top,
- * each against an oracle computed here independently of src/elliptic.c:
+ * each against an oracle computed here independently of src/core/elliptic.c:
  *  - the ODE sn' = cn dn, cn' = -sn dn, dn' = -m sn cn by compensated RK4; the m = 0 and m = 1
  *    limits; the first-order expansion near m = 1 (DLMF 22.10.4-22.10.6); sn, cn, dn at K/2
  *    and K (DLMF 22.5.T1, 22.5.T2);

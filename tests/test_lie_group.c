@@ -1,4 +1,4 @@
-/* Lie-group integrators (integrators/rkmk.c, integrators/commutator_free.c): observed orders on
+/* Lie-group integrators (src/methods/rkmk.c, src/methods/commutator_free.c): observed orders on
  * the asymmetric heavy top and on the affine group of the line, |lambda|^2 - 1 at round-off
  * over 1e6 steps against the measured drift of rk4, reduction to the underlying Runge-Kutta
  * method on R^k acting by translations, the closed-form so(3) dexp^{-1} against the generic

@@ -168,7 +168,7 @@ static void rk4_normalize_keeps_norm_at_round_off(void **state)
 }
 
 /* RK4 on the free asymmetric body I = (2, 1, 2/3), y0 = (cos 1.1, 0, sin 1.1) against the
- * closed-form Euler-top momenta (Jacobi functions, src/euler_top.c): at h = 1e-3 the global
+ * closed-form Euler-top momenta (Jacobi functions, src/models/rigid_body/euler_top.c): at h = 1e-3 the global
  * error is C T h^4 with C T ~ 1e-2 here, far inside 1e-10. */
 static void rk4_matches_closed_form_euler_top(void **state)
 {

@@ -46,7 +46,7 @@ typedef struct ch_counters {
 typedef struct ch_stepper ch_stepper;
 typedef struct ch_method ch_method;
 
-/* A method descriptor. Methods live in integrators/, one file per family. */
+/* A method descriptor. Methods live in src/methods/, one file per family. */
 struct ch_method {
     const char *name;      /* unique, lower case, as used by --method */
     const char *summary;   /* one line: what it is */

@@ -13,7 +13,7 @@ set(CH_FUZZ_FLAGS -g -O1 -fno-omit-frame-pointer -fsanitize=address,undefined
 add_library(ch_fuzz_lib STATIC ${CH_LIB_SOURCES})
 target_include_directories(ch_fuzz_lib
   PUBLIC ${PROJECT_SOURCE_DIR}/include
-  PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/integrators)
+  PRIVATE ${CH_PRIVATE_INCLUDE_DIRS})
 target_compile_options(ch_fuzz_lib PRIVATE ${CH_FUZZ_FLAGS} -fsanitize=fuzzer-no-link)
 target_link_libraries(ch_fuzz_lib PUBLIC PkgConfig::INIH m)
 

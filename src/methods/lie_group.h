@@ -1,4 +1,4 @@
-/* Private to the Lie-group integrators (integrators/rkmk.c, integrators/commutator_free.c) and
+/* Private to the Lie-group integrators (src/methods/rkmk.c, src/methods/commutator_free.c) and
  * their tests: the scheme tables, the stage evaluation both families share and the closed-form
  * so(3) dexp^{-1}.
  *

@@ -10,7 +10,7 @@
  *  - L. D. Landau, E. M. Lifshitz, Mechanics, sec. 37: the Jacobi-function solution of Euler's
  *    equations and dpsi/dt = M (a_x M_x^2 + a_y M_y^2) / (M_x^2 + M_y^2) for Euler angles whose
  *    body pole is a principal axis.
- *  - B. C. Carlson, Numer. Algorithms 10 (1995) 13-26 (the integrals, see src/elliptic.c).
+ *  - B. C. Carlson, Numer. Algorithms 10 (1995) 13-26 (the integrals, see src/core/elliptic.c).
  *
  * Derivation used here. Relabel the principal axes by a proper signed permutation v = T y so
  * that v_z is the axis the momentum circulates about (v_z never vanishes; v_z > 0), v_x the

@@ -1,4 +1,4 @@
-/* Private interfaces shared by the core (src/) and the integrators (integrators/). */
+/* Private interfaces shared by the core (src/core/) and the integrators (src/methods/). */
 #ifndef CH_INTERNAL_H
 #define CH_INTERNAL_H
 

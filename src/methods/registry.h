@@ -26,7 +26,7 @@
     X(ch_method_split_exact)                                                                   \
     CH_COMPOSITION_LIST(X, CH_COMPOSITION_ENTRY)
 
-/* Compositions of a symmetric second-order base with a table (integrators/composition.h), one
+/* Compositions of a symmetric second-order base with a table (src/methods/composition.h), one
  * line each: C(X, base descriptor, "base name", table, base flags, base needs) defines the
  * descriptor <base>_<table> named "<base name>-<table>" (docs/methods-splitting.md). The flags
  * and needs must be the base's (tests/test_splitting.c checks). E.g. for lgvi:

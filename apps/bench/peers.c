@@ -1,5 +1,5 @@
 /* Peer integrators in the same process on the same right-hand side (bench_rhs of
- * bench/model.h, the hand-written heavy top): GSL gsl_odeiv2 (Galassi et al., GNU Scientific
+ * apps/bench/model.h, the hand-written heavy top): GSL gsl_odeiv2 (Galassi et al., GNU Scientific
  * Library Reference Manual, ch. "Ordinary Differential Equations": rk4 at fixed steps, rk8pd
  * = Prince-Dormand 8(7) adaptive) and SUNDIALS (Hindmarsh et al., ACM TOMS 31 (2005) 363;
  * ARKODE ERKStep with the Fehlberg 13-stage 8(7) table, and CVODE's Adams-Moulton methods of

@@ -733,7 +733,7 @@ int bench_report(FILE *f, scene_bench *const *S, int n, const bench_config *cfg,
                 B->ref_text, B->peers_line);
         fprintf(f, "  right-hand side: chetayev methods through the library's generic ch_system "
                    "of the model;%s\n",
-                B->sc.hand_ok ? " peers and fused kernels through bench_rhs (bench/model.h), "
+                B->sc.hand_ok ? " peers and fused kernels through bench_rhs (apps/bench/model.h), "
                                 "the same formula written out by hand"
                               : " no peers or fused kernels (effects beyond gravity)");
         for (int i = 0; i < B->nskipped; i++)

@@ -1,5 +1,5 @@
 /* Solvers for chetayev methods (through the library's generic path: ch_integrate on the
- * model's ch_system) and for the fused kernels (bench/fused.c on bench/model.h). */
+ * model's ch_system) and for the fused kernels (apps/bench/fused.c on apps/bench/model.h). */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
