@@ -101,7 +101,8 @@ static void test_descriptors(void **state)
         /* RKMK and CF methods are not symmetric: Phi_{-h} o Phi_h != id */
         assert_false(m->flags & CH_METHOD_SYMMETRIC);
         assert_false(m->flags & CH_METHOD_PROJECTION);
-        assert_int_equal(m->needs, CH_NEED_EXP_ACTION | CH_NEED_CONSTANT_STRUCTURE);
+        assert_int_equal(m->needs, CH_NEED_EXP_ACTION | CH_NEED_CONSTANT_STRUCTURE |
+                                       CH_NEED_LIE_ALGEBRA | CH_NEED_EXP_FLOW);
         assert_non_null(m->reference);
         if (!is_cf(m)) {
             const ch_rkmk_scheme *sc = m->data;

@@ -248,9 +248,11 @@ static void system_check_detects_wrong_operator_action(void **state)
     ch_test_seed(6);
     random_state(x, y);
     ch_check_report rep;
-    assert_int_equal(ch_system_check(&sys, 0, x, y, &rep, NULL), CH_OK);
+    ch_error err;
+    assert_int_equal(ch_system_check(&sys, 0, x, y, &rep, &err), CH_ECHECK);
     /* twice the true action: off by |1/2 lambda (x) e_s| = 1/2 for a unit eta */
     assert_true(rep.operator_action > 0.4);
+    assert_non_null(strstr(err.message, "operator action"));
     double dx1[4], dy1[3], dx2[4], dy2[3];
     assert_int_equal(ch_system_rhs(&rb.system, 0, x, y, dx1, dy1), CH_OK);
     assert_int_equal(ch_system_rhs(&sys, 0, x, y, dx2, dy2), CH_OK);
@@ -281,9 +283,11 @@ static void system_check_detects_corrupt_structure(void **state)
     for (int i = 0; i < 4; i++)
         x[i] /= n;
     ch_check_report rep;
-    assert_int_equal(ch_system_check(&sys, 0, x, y, &rep, NULL), CH_OK);
+    ch_error err;
+    assert_int_equal(ch_system_check(&sys, 0, x, y, &rep, &err), CH_ECHECK);
     /* the mismatch is 2 |X_3 x| = |lambda| = 1 in some component */
     assert_true(rep.commutator > 0.1);
+    assert_non_null(strstr(err.message, "[X_r, X_s]"));
 }
 
 static void algebra_identities(void **state)

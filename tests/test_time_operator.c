@@ -62,8 +62,10 @@ static void check_confirms_c0(void **state)
     /* the wrong sign is caught: the mismatch is 2 W |F| = 1.4 */
     const double wrong[4] = {0, -W, W, 0};
     s = rotating_particle(wrong);
-    assert_int_equal(ch_system_check(&s, 0.4, x, y, &rep, NULL), CH_OK);
+    ch_error err;
+    assert_int_equal(ch_system_check(&s, 0.4, x, y, &rep, &err), CH_ECHECK);
     assert_true(rep.commutator_0 > 1.0);
+    assert_non_null(strstr(err.message, "[X_0, X_s]"));
 }
 
 static void motion_matches_closed_form(void **state)

@@ -115,12 +115,16 @@ int ch_cli_check(int argc, char **argv)
         if (i > 0 && times[i] == times[i - 1])
             continue;
         ch_check_report r;
-        if (ch_system_check(sys, times[i], x, y, &r, &err)) {
+        /* CH_ECHECK is the library's verdict (the report is filled); anything else: no check */
+        ch_status cs = ch_system_check(sys, times[i], x, y, &r, &err);
+        if (cs && cs != CH_ECHECK) {
             fprintf(stderr, "chetayev: %s: self-check failed: %s\n", path, err.message);
             free(rb);
             return 1;
         }
-        ok &= report_line(times[i], &r);
+        ok &= report_line(times[i], &r) && cs == CH_OK;
+        if (cs)
+            printf("  %s\n", err.message);
     }
 
     double inv[CH_RB_MAX_INVARIANTS];

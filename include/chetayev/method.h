@@ -30,7 +30,12 @@ enum ch_method_need {
     CH_NEED_MECHANICAL = 1u << 2,         /* sys->mechanical */
     CH_NEED_PIECES = 1u << 3,             /* sys->pieces */
     CH_NEED_CONSTRAINTS = 1u << 4,        /* sys->constraints */
-    CH_NEED_PROJECTION = 1u << 5          /* sys->project */
+    CH_NEED_PROJECTION = 1u << 5,         /* sys->project */
+    /* Checked numerically when a stepper is created (ch_system_check's measures at a probe
+     * state, CH_CHECK_TOLERANCE; CH_EUNSUPPORTED naming the mismatch and its figure): */
+    CH_NEED_LIE_ALGEBRA = 1u << 6, /* [X_r, X_s] = c_rs^m X_m (and [X_0, X_s] = c_0s^m X_m) */
+    CH_NEED_EXP_FLOW = 1u << 7     /* exp_action, where the system has one, is the flow of
+                                      sum_s xi_s X_s for unit time */
 };
 
 /* Work counters of a stepper. */

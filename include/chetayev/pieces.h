@@ -43,9 +43,10 @@ ch_status ch_piece_kick_flow(const ch_system *sys, double t, double h, const dou
  * energy. The correction is a few ulps, so the flow stays exact to round-off. */
 ch_status ch_piece_free_body_flow(const double inertia[3], double h, double x[4], double y[3]);
 
-/* Generic pieces of a system: slot 0 is the kick, slot 1 + s the axis piece s. The flows find
- * the set from the piece they are given, so `pieces` must stay the first member and the
- * system's `pieces` must point into this set (ch_piece_set_attach does both). */
+/* Generic pieces of a system: slot 0 is the kick, slot 1 + s the axis piece s. Methods call
+ * their system_flow with the system they run on, so a copy of the system (another ctx, other
+ * callbacks) runs as itself. Their flow (for direct callers) finds the set from the piece it
+ * is given and runs sys with the ctx it is given, so `pieces` must stay the first member. */
 typedef struct ch_piece_set {
     ch_piece pieces[CH_MAX_K + 1];
     const ch_system *sys;

@@ -66,7 +66,14 @@ typedef enum ch_piece_kind {
     CH_PIECE_OTHER = 4         /* any other piece with an exact flow */
 } ch_piece_kind;
 
-/* A piece of H* whose flow is known exactly: flow advances (x, y) in place by time h from t. */
+struct ch_system;
+
+/* A piece of H* whose flow is known exactly: flow advances (x, y) in place by time h from t.
+ * A piece gives flow (called with the running system's ctx), system_flow (called with the
+ * running system itself) or both; methods call system_flow when it is set, so a piece that
+ * needs more of its system than ctx (e.g. the generic pieces of ch_piece_set_attach) sees the
+ * system it runs on, and a copy of a system runs as itself. A wrapper that replaces flow
+ * clears system_flow. */
 typedef struct ch_piece {
     const char *name;
     ch_piece_kind kind;
@@ -76,6 +83,8 @@ typedef struct ch_piece {
     /* For CH_PIECE_KINETIC_AXIS: the moment I_s of y_s^2 / 2 I_s, by which splittings order
      * the axes when the system has no mechanical split (0: not given). */
     double moment;
+    int (*system_flow)(const struct ch_system *sys, const struct ch_piece *piece, double t,
+                       double h, double *x, double *y);
 } ch_piece;
 
 /* The immutable description of a system. Zero-initialise, then fill what the system has. */
@@ -118,7 +127,8 @@ typedef struct ch_system {
 ch_status ch_system_validate(const ch_system *sys, ch_error *err);
 
 /* Evaluates the right-hand side (dx, dy) of the Chetayev equations at (t, x, y).
- * Allocates nothing: the core's scratch lives on the stack (k <= CH_MAX_K, n <= CH_MAX_N). */
+ * Allocates nothing: the core's scratch lives on the stack (k <= CH_MAX_K, n <= CH_MAX_N;
+ * a structure callback's k^3 table too). */
 ch_status ch_system_rhs(const ch_system *sys, double t, const double *x, const double *y,
                         double *dx, double *dy);
 
@@ -136,11 +146,23 @@ typedef struct ch_check_report {
     double XH;         /* |X_s H* - d/de H*(x + e X_s x)| by central differences */
     double exp_action; /* |exp_action(xi) x - flow of xi.X for unit time| (RK4, 2000 steps) */
     double operator_action; /* |operator_action(eta) - F eta| (-1: no operator action) */
-    double scale;      /* typical size of the compared quantities, for relative reading */
+    double scale;      /* largest size of the compared quantities: |H*|, |eta_s|, |X_s H*|,
+                          |F_is|, |x_i|, the differenced terms and the flows' end points */
+    double tolerance;  /* CH_CHECK_TOLERANCE * scale: the bound every mismatch must meet */
 } ch_check_report;
 
+/* Relative tolerance of ch_system_check's verdict: each mismatch must be at most
+ * CH_CHECK_TOLERANCE * scale. Central differences with step 1e-5 are accurate to about 1e-10
+ * of the compared quantities (truncation e^2 times third derivatives, round-off eps / e) and the
+ * RK4 reference flow to about 1e-13, while a wrong sign, term or factor shows at the size of
+ * the term itself: 1e-6 leaves four orders of magnitude on either side. */
+#define CH_CHECK_TOLERANCE 1e-6
+
 /* Numerical self-check of a system at the state (t, x, y), and along the perturbed states
- * (x + small random displacements): fills report with the largest mismatch of each kind. */
+ * (x + small deterministic displacements): fills report with the largest mismatch of each kind.
+ * Returns CH_OK when every mismatch is within report->tolerance, CH_ECHECK (report filled,
+ * err naming each failed check with its figure and the tolerance) when one is not, and other
+ * statuses when the check could not run (a callback failed, bad arguments). */
 ch_status ch_system_check(const ch_system *sys, double t, const double *x, const double *y,
                           ch_check_report *report, ch_error *err);
 

@@ -73,6 +73,21 @@ ch_status ch_rhs_eval(const ch_system *sys, const ch_sparse_structure *sparse, d
 ch_status ch_sparse_structure_build(ch_sparse_structure *sp, int k, const double *c);
 void ch_sparse_structure_free(ch_sparse_structure *sp);
 
+/* What ch_system_check_kinds compares (bits). */
+enum {
+    CH_CHECK_COMMUTATORS = 1u << 0, /* [X_r, X_s] with c_rs^m, [X_0, X_s] with c_0s^m */
+    CH_CHECK_DERIVATIVES = 1u << 1, /* eta and X_s H* with differences of H* */
+    CH_CHECK_EXP = 1u << 2,         /* the exp action with the operators' flow */
+    CH_CHECK_ACTION = 1u << 3,      /* the operator action with F eta */
+    CH_CHECK_ALL = 15u
+};
+
+/* ch_system_check restricted to the given kinds, with flow_steps RK4 steps for the reference
+ * flow; sys valid, x, y and report non-NULL and finite. The verdict as ch_system_check's. */
+ch_status ch_system_check_kinds(const ch_system *sys, double t, const double *x,
+                                const double *y, unsigned kinds, int flow_steps,
+                                ch_check_report *report, ch_error *err);
+
 /* True when every entry is finite. */
 int ch_all_finite(int n, const double *v);
 

@@ -167,6 +167,21 @@ ch_status ch_piece_free_body_flow(const double inertia[3], double h, double x[4]
     return CH_OK;
 }
 
+/* The generic flows, given the system they run on. */
+static int system_axis_flow(const ch_system *sys, const ch_piece *piece, double t, double h,
+                            double *x, double *y)
+{
+    (void)t;
+    return ch_piece_axis_flow(sys, piece->axis, h, x, y) != CH_OK;
+}
+
+static int system_kick_flow(const ch_system *sys, const ch_piece *piece, double t, double h,
+                            double *x, double *y)
+{
+    (void)piece;
+    return ch_piece_kick_flow(sys, t, h, x, y) != CH_OK;
+}
+
 /* The set a generic piece belongs to: slot 0 is the kick (axis -1), slot 1 + s the axis s. */
 static const ch_piece_set *set_of(const ch_piece *piece)
 {
@@ -174,19 +189,22 @@ static const ch_piece_set *set_of(const ch_piece *piece)
     return (const ch_piece_set *)(const void *)first;
 }
 
+/* The ctx-only entry points, for callers of piece->flow: the attached system with the ctx
+ * they are given (the running system's), which is all a copy usually changes. */
 static int set_axis_flow(void *ctx, const ch_piece *piece, double t, double h, double *x,
                          double *y)
 {
-    (void)ctx;
-    (void)t;
-    return ch_piece_axis_flow(set_of(piece)->sys, piece->axis, h, x, y) != CH_OK;
+    ch_system sys = *set_of(piece)->sys;
+    sys.ctx = ctx;
+    return system_axis_flow(&sys, piece, t, h, x, y);
 }
 
 static int set_kick_flow(void *ctx, const ch_piece *piece, double t, double h, double *x,
                          double *y)
 {
-    (void)ctx;
-    return ch_piece_kick_flow(set_of(piece)->sys, t, h, x, y) != CH_OK;
+    ch_system sys = *set_of(piece)->sys;
+    sys.ctx = ctx;
+    return system_kick_flow(&sys, piece, t, h, x, y);
 }
 
 static const char *const axis_names[CH_MAX_K] = {"T1", "T2",  "T3",  "T4",  "T5",  "T6",
@@ -221,10 +239,12 @@ ch_status ch_piece_set_attach(ch_piece_set *set, ch_system *sys, ch_error *err)
                                     name, r, s, mech->inverse_inertia[r * k + s]);
     memset(set, 0, sizeof *set);
     set->sys = sys;
-    set->pieces[0] = (ch_piece){"V", CH_PIECE_POTENTIAL, -1, set_kick_flow};
+    set->pieces[0] = (ch_piece){"V", CH_PIECE_POTENTIAL, -1, set_kick_flow, 0.0,
+                                system_kick_flow};
     for (int s = 0; s < k; s++)
         set->pieces[1 + s] = (ch_piece){axis_names[s], CH_PIECE_KINETIC_AXIS, s, set_axis_flow,
-                                        1.0 / mech->inverse_inertia[s * k + s]};
+                                        1.0 / mech->inverse_inertia[s * k + s],
+                                        system_axis_flow};
     set->n_pieces = k + 1;
     sys->pieces = set->pieces;
     sys->n_pieces = set->n_pieces;

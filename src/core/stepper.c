@@ -147,6 +147,66 @@ static void stepper_free(ch_stepper *s)
     ch_free(s);
 }
 
+/* The probe state of the creation check: generic values (no coordinate is zero or equal to
+ * another), moved onto the constraints by the system's projection where it has one. */
+static ch_status probe_state(const ch_system *sys, double *x, double *y)
+{
+    for (int i = 0; i < sys->n; i++)
+        x[i] = 0.55 + 0.3 * sin(1.7 * i + 0.4);
+    for (int s = 0; s < sys->k; s++)
+        y[s] = 0.6 * cos(1.3 * s + 0.2);
+    if (sys->project && sys->project(sys->ctx, x))
+        return CH_ECALLBACK;
+    return ch_all_finite(sys->n, x) ? CH_OK : CH_ENONFINITE;
+}
+
+/* Reference flow steps of the creation check: RK4 error ~ |xi|^5 / 200^4 ~ 1e-10 of |x|, four
+ * orders below CH_CHECK_TOLERANCE, at a tenth of ch_system_check's cost. */
+#define CREATE_FLOW_STEPS 200
+
+/* CH_NEED_LIE_ALGEBRA and CH_NEED_EXP_FLOW: ch_system_check's measures of the commutators and
+ * the exp action, once, at a probe state at t = 0 and three perturbations of it. */
+static ch_status check_structure_needs(const ch_method *m, const ch_system *sys, ch_error *err)
+{
+    unsigned kinds = 0;
+    if (m->needs & CH_NEED_LIE_ALGEBRA)
+        kinds |= CH_CHECK_COMMUTATORS;
+    if ((m->needs & CH_NEED_EXP_FLOW) && sys->exp_action)
+        kinds |= CH_CHECK_EXP;
+    if (!kinds)
+        return CH_OK;
+    const char *sname = sys->name ? sys->name : "the system";
+    double x[CH_MAX_N], y[CH_MAX_K];
+    if (probe_state(sys, x, y))
+        return ch_error_set(err, CH_EUNSUPPORTED,
+                            "%s needs its operators checked, but %s's projection failed at "
+                            "the probe state",
+                            m->name, sname);
+    ch_check_report r;
+    ch_error e;
+    ch_status st = ch_system_check_kinds(sys, 0.0, x, y, kinds, CREATE_FLOW_STEPS, &r, &e);
+    if (st == CH_ENOMEM)
+        return ch_error_set(err, st, "out of memory checking %s for %s", sname, m->name);
+    if (st && st != CH_ECHECK)
+        return ch_error_set(err, CH_EUNSUPPORTED,
+                            "%s needs its operators checked, but a callback of %s failed at "
+                            "the probe state",
+                            m->name, sname);
+    if (r.commutator > r.tolerance || r.commutator_0 > r.tolerance)
+        return ch_error_set(err, CH_EUNSUPPORTED,
+                            "%s needs [X_r, X_s] = c_rs^m X_m (a Lie-algebra action); %s's "
+                            "commutators miss by %.3g (tolerance %.2g)",
+                            m->name, sname, r.commutator > r.commutator_0 ? r.commutator
+                                                                          : r.commutator_0,
+                            r.tolerance);
+    if (r.exp_action > r.tolerance)
+        return ch_error_set(err, CH_EUNSUPPORTED,
+                            "%s needs exp_action to be the flow of sum xi_s X_s; %s's misses "
+                            "it by %.3g (tolerance %.2g)",
+                            m->name, sname, r.exp_action, r.tolerance);
+    return CH_OK;
+}
+
 ch_status ch_stepper_create(const ch_method *method, const ch_system *sys, ch_stepper **out,
                             ch_error *err)
 {
@@ -190,6 +250,12 @@ ch_status ch_stepper_create(const ch_method *method, const ch_system *sys, ch_st
             ch_error_set(err, st, "%s", s->message);
         else
             ch_error_set(err, st, "%s stepper: %s", method->name, ch_status_string(st));
+        stepper_free(s);
+        return st;
+    }
+    /* after the method's own (structural) refusals, which are cheaper and more specific */
+    st = check_structure_needs(method, sys, err);
+    if (st) {
         stepper_free(s);
         return st;
     }

@@ -2,6 +2,7 @@
  * (Rumyantsev 1998, eq. 2.6, forces as in 3.17), the generalized Poisson bracket (after 1.7)
  * and the numerical self-check of a user-defined system. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -48,7 +49,7 @@ ch_status ch_system_validate(const ch_system *sys, ch_error *err)
     if (sys->n_pieces < 0 || (sys->n_pieces > 0 && !sys->pieces))
         return ch_error_set(err, CH_EDIM, "n_pieces = %d without pieces", sys->n_pieces);
     for (int p = 0; p < sys->n_pieces; p++)
-        if (!sys->pieces[p].flow)
+        if (!sys->pieces[p].flow && !sys->pieces[p].system_flow)
             return ch_error_set(err, CH_ENULL, "piece %d has no flow", p);
     if (sys->n_constraints < 0 || (sys->n_constraints > 0 && !sys->constraints))
         return ch_error_set(err, CH_EDIM, "n_constraints = %d without a constraints callback",
@@ -216,35 +217,13 @@ ch_status ch_rhs_eval(const ch_system *sys, const ch_sparse_structure *sparse, d
                     hamiltonian_evals);
 }
 
-/* Scratch for one evaluation without a stepper: kept off the stack only where it is large. */
+/* Scratch for one evaluation without a stepper: on the stack for ch_system_rhs (which
+ * allocates nothing), on the heap for the bracket and the check, which keep several copies. */
 typedef struct eval_scratch {
     double F[CH_MAX_N * CH_MAX_K], F0[CH_MAX_N];
     double eta[CH_MAX_K], XH[CH_MAX_K], Q[CH_MAX_K];
-    double *c, *c0;
+    double c[CH_MAX_K * CH_MAX_K * CH_MAX_K], c0[CH_MAX_K * CH_MAX_K];
 } eval_scratch;
-
-static ch_status scratch_init(eval_scratch *w, const ch_system *sys)
-{
-    w->c = w->c0 = NULL;
-    if (sys->structure) {
-        w->c = ch_calloc((size_t)sys->k * sys->k * sys->k, sizeof(double));
-        w->c0 = ch_calloc((size_t)sys->k * sys->k, sizeof(double));
-        if (!w->c || !w->c0) {
-            /* left NULL: the callers' scratch_free must not free them a second time */
-            ch_free(w->c);
-            ch_free(w->c0);
-            w->c = w->c0 = NULL;
-            return CH_ENOMEM;
-        }
-    }
-    return CH_OK;
-}
-
-static void scratch_free(eval_scratch *w)
-{
-    ch_free(w->c);
-    ch_free(w->c0);
-}
 
 ch_status ch_system_rhs(const ch_system *sys, double t, const double *x, const double *y,
                         double *dx, double *dy)
@@ -254,16 +233,9 @@ ch_status ch_system_rhs(const ch_system *sys, double t, const double *x, const d
         return st;
     if (!x || !y || !dx || !dy)
         return CH_ENULL;
-    eval_scratch *w = ch_alloc(sizeof *w);
-    if (!w)
-        return CH_ENOMEM;
-    st = scratch_init(w, sys);
-    if (!st)
-        st = ch_rhs_eval(sys, NULL, t, x, y, dx, dy, w->F, w->F0, w->eta, w->XH, w->Q, w->c,
-                         w->c0, NULL);
-    scratch_free(w);
-    ch_free(w);
-    return st;
+    eval_scratch w;
+    return ch_rhs_eval(sys, NULL, t, x, y, dx, dy, w.F, w.F0, w.eta, w.XH, w.Q, w.c, w.c0,
+                       NULL);
 }
 
 /* Fills F (operators) and c (structure coefficients at eta = dH/dy) at a state. */
@@ -297,10 +269,8 @@ ch_status ch_poisson_bracket(const ch_system *sys, double t, const double *x, co
     eval_scratch *w = ch_alloc(sizeof *w);
     if (!w)
         return CH_ENOMEM;
-    st = scratch_init(w, sys);
     const double *c = NULL;
-    if (!st)
-        st = operators_and_structure(sys, t, x, y, w, &c);
+    st = operators_and_structure(sys, t, x, y, w, &c);
     if (!st) {
         const int n = sys->n, k = sys->k;
         double b = 0.0;
@@ -324,7 +294,6 @@ ch_status ch_poisson_bracket(const ch_system *sys, double t, const double *x, co
             }
         *out = b;
     }
-    scratch_free(w);
     ch_free(w);
     return st;
 }
@@ -359,8 +328,14 @@ static double max_abs(double a, double b) { return fabs(a) > b ? fabs(a) : b; }
  * round-off O(eps/e) for quantities of unit size. */
 #define CHECK_FD_STEP 1e-5
 
+static void grow(double *scale, int n, const double *v)
+{
+    for (int i = 0; i < n; i++)
+        *scale = max_abs(v[i], *scale);
+}
+
 static ch_status check_at(const ch_system *sys, double t, const double *x, const double *y,
-                          eval_scratch *w, ch_check_report *rep)
+                          unsigned kinds, int flow_steps, eval_scratch *w, ch_check_report *rep)
 {
     const int n = sys->n, k = sys->k;
     double xp[CH_MAX_N], xm[CH_MAX_N], yp[CH_MAX_K], ym[CH_MAX_K];
@@ -376,9 +351,13 @@ static ch_status check_at(const ch_system *sys, double t, const double *x, const
     if (sys->hamiltonian(sys->ctx, t, x, y, &H, eta, XH))
         return CH_ECALLBACK;
     rep->scale = max_abs(H, rep->scale);
+    grow(&rep->scale, n, x);
+    grow(&rep->scale, n * k, F);
+    grow(&rep->scale, k, eta);
+    grow(&rep->scale, k, XH);
 
     /* [X_r, X_s] x_i = X_r(F_is) - X_s(F_ir), with X_r(F_is) the derivative along F_.r. */
-    for (int r = 0; r < k; r++)
+    for (int r = 0; r < k && (kinds & CH_CHECK_COMMUTATORS); r++)
         for (int s = r + 1; s < k; s++) {
             double dr[CH_MAX_N * CH_MAX_K], ds[CH_MAX_N * CH_MAX_K];
             for (int pass = 0; pass < 2; pass++) {
@@ -393,6 +372,7 @@ static ch_status check_at(const ch_system *sys, double t, const double *x, const
                     return CH_ECALLBACK;
                 for (int j = 0; j < n * k; j++)
                     d[j] = (Fp[j] - Fm[j]) / (2 * e);
+                grow(&rep->scale, n * k, d);
             }
             for (int i = 0; i < n; i++) {
                 double lhs = dr[i * k + s] - ds[i * k + r];
@@ -405,7 +385,7 @@ static ch_status check_at(const ch_system *sys, double t, const double *x, const
 
     /* [X_0, X_s] x_i = X_0(F_is) - X_s(F_i0), X_0 = d/dt + F_j0 d/dx_j; c_0s^m from the
      * callback, the constant table, or zero. */
-    if (sys->time_operator) {
+    if (sys->time_operator && (kinds & CH_CHECK_COMMUTATORS)) {
         double F0[CH_MAX_N], F0p[CH_MAX_N], F0m[CH_MAX_N], c0z[CH_MAX_K * CH_MAX_K] = {0};
         if (sys->operators(sys->ctx, t, x, Fp, F0))
             return CH_ECALLBACK;
@@ -441,7 +421,7 @@ static ch_status check_at(const ch_system *sys, double t, const double *x, const
     }
 
     /* eta_s against dH/dy_s. */
-    for (int s = 0; s < k; s++) {
+    for (int s = 0; s < k && (kinds & CH_CHECK_DERIVATIVES); s++) {
         memcpy(yp, y, sizeof(double) * k);
         memcpy(ym, y, sizeof(double) * k);
         yp[s] += e;
@@ -452,7 +432,7 @@ static ch_status check_at(const ch_system *sys, double t, const double *x, const
         rep->eta = max_abs(eta[s] - (Hp - Hm) / (2 * e), rep->eta);
     }
     /* X_s H against the derivative of H along F_.s. */
-    for (int s = 0; s < k; s++) {
+    for (int s = 0; s < k && (kinds & CH_CHECK_DERIVATIVES); s++) {
         for (int i = 0; i < n; i++) {
             xp[i] = x[i] + e * F[i * k + s];
             xm[i] = x[i] - e * F[i * k + s];
@@ -463,16 +443,16 @@ static ch_status check_at(const ch_system *sys, double t, const double *x, const
         rep->XH = max_abs(XH[s] - (Hp - Hm) / (2 * e), rep->XH);
     }
 
-    /* exp action against the flow of xi.X for unit time (classical RK4, 2000 steps: error
-     * ~ |xi|^5 / 2000^4, far below the finite-difference level). */
-    if (sys->exp_action) {
+    /* exp action against the flow of xi.X for unit time (classical RK4, flow_steps steps:
+     * error ~ |xi|^5 / flow_steps^4, far below the tolerance). */
+    if (sys->exp_action && (kinds & CH_CHECK_EXP)) {
         double xi[CH_MAX_K], xe[CH_MAX_N], xr[CH_MAX_N], kx[4][CH_MAX_N], xs[CH_MAX_N];
         for (int s = 0; s < k; s++)
             xi[s] = 0.3 + 0.2 * s - 0.15 * (s % 2);
         if (sys->exp_action(sys->ctx, xi, x, xe))
             return CH_ECALLBACK;
         memcpy(xr, x, sizeof(double) * n);
-        const int steps = 2000;
+        const int steps = flow_steps;
         const double hh = 1.0 / steps;
         static const double a[4] = {0.0, 0.5, 0.5, 1.0};
         for (int it = 0; it < steps; it++) {
@@ -486,12 +466,13 @@ static ch_status check_at(const ch_system *sys, double t, const double *x, const
             for (int i = 0; i < n; i++)
                 xr[i] += hh / 6.0 * (kx[0][i] + 2 * kx[1][i] + 2 * kx[2][i] + kx[3][i]);
         }
+        grow(&rep->scale, n, xe);
         for (int i = 0; i < n; i++)
             rep->exp_action = max_abs(xe[i] - xr[i], rep->exp_action);
     }
 
     /* operator action against F eta, for eta from H* and for each unit vector */
-    if (sys->operator_action) {
+    if (sys->operator_action && (kinds & CH_CHECK_ACTION)) {
         double v[CH_MAX_K], dx[CH_MAX_N], Fv[CH_MAX_N];
         for (int trial = 0; trial <= k; trial++) {
             for (int s = 0; s < k; s++)
@@ -499,11 +480,73 @@ static ch_status check_at(const ch_system *sys, double t, const double *x, const
             if (sys->operator_action(sys->ctx, t, x, v, dx))
                 return CH_ECALLBACK;
             apply_operators(n, k, F, v, Fv);
+            grow(&rep->scale, n, Fv);
             for (int i = 0; i < n; i++)
                 rep->operator_action = max_abs(dx[i] - Fv[i], rep->operator_action);
         }
     }
     return CH_OK;
+}
+
+/* The verdict: every mismatch that was checked against report->tolerance; err names each
+ * failed check with its figure. */
+static ch_status check_verdict(const ch_system *sys, ch_check_report *rep, ch_error *err)
+{
+    static const char *const what[] = {
+        "commutators [X_r, X_s] against c_rs^m X_m", "commutators [X_0, X_s] against c_0s^m X_m",
+        "eta against dH*/dy", "X_s H* against differences of H*",
+        "exp action against the operators' flow", "operator action against F eta"};
+    const double figure[] = {rep->commutator, rep->commutator_0,  rep->eta,
+                             rep->XH,         rep->exp_action,    rep->operator_action};
+    rep->tolerance = CH_CHECK_TOLERANCE * rep->scale;
+    char list[200] = "";
+    size_t used = 0;
+    int failed = 0;
+    for (int i = 0; i < 6; i++) {
+        /* negative: not checked; NaN fails */
+        if (figure[i] < 0.0 || figure[i] <= rep->tolerance)
+            continue;
+        failed++;
+        int w = snprintf(list + used, sizeof list - used, "%s%s %.3g", used ? "; " : "",
+                         what[i], figure[i]);
+        if (w < 0 || (size_t)w >= sizeof list - used)
+            break;
+        used += (size_t)w;
+    }
+    if (!failed)
+        return CH_OK;
+    return ch_error_set(err, CH_ECHECK, "%s fails its self-check (tolerance %.2g = %.0e x scale "
+                        "%.3g): %s", sys->name ? sys->name : "the system", rep->tolerance,
+                        CH_CHECK_TOLERANCE, rep->scale, list);
+}
+
+ch_status ch_system_check_kinds(const ch_system *sys, double t, const double *x,
+                                const double *y, unsigned kinds, int flow_steps,
+                                ch_check_report *report, ch_error *err)
+{
+    report->commutator = kinds & CH_CHECK_COMMUTATORS ? 0.0 : -1.0;
+    report->commutator_0 = sys->time_operator && (kinds & CH_CHECK_COMMUTATORS) ? 0.0 : -1.0;
+    report->eta = report->XH = kinds & CH_CHECK_DERIVATIVES ? 0.0 : -1.0;
+    report->exp_action = sys->exp_action && (kinds & CH_CHECK_EXP) ? 0.0 : -1.0;
+    report->operator_action = sys->operator_action && (kinds & CH_CHECK_ACTION) ? 0.0 : -1.0;
+    report->scale = report->tolerance = 0.0;
+    eval_scratch *w = ch_alloc(sizeof *w);
+    if (!w)
+        return ch_error_set(err, CH_ENOMEM, "out of memory");
+    /* The given state and three deterministic perturbations of it. */
+    double xq[CH_MAX_N], yq[CH_MAX_K];
+    ch_status st = CH_OK;
+    for (int trial = 0; trial < 4 && !st; trial++) {
+        for (int i = 0; i < sys->n; i++)
+            xq[i] = x[i] * (1.0 + (trial ? 1e-3 * sin(7.0 * trial + i) : 0.0));
+        for (int s = 0; s < sys->k; s++)
+            yq[s] = y[s] + (trial ? 0.1 * cos(3.0 * trial + s) : 0.0);
+        st = check_at(sys, t, xq, yq, kinds, flow_steps, w, report);
+    }
+    ch_free(w);
+    if (st)
+        return ch_error_set(err, st, "a system callback failed during the check");
+    return check_verdict(sys, report, err);
 }
 
 ch_status ch_system_check(const ch_system *sys, double t, const double *x, const double *y,
@@ -516,31 +559,5 @@ ch_status ch_system_check(const ch_system *sys, double t, const double *x, const
         return ch_error_set(err, CH_ENULL, "x, y or report is NULL");
     if (!ch_all_finite(sys->n, x) || !ch_all_finite(sys->k, y) || !isfinite(t))
         return ch_error_set(err, CH_ENONFINITE, "check state is not finite");
-    report->commutator = report->eta = report->XH = 0.0;
-    report->commutator_0 = sys->time_operator ? 0.0 : -1.0;
-    report->exp_action = sys->exp_action ? 0.0 : -1.0;
-    report->operator_action = sys->operator_action ? 0.0 : -1.0;
-    report->scale = 0.0;
-    eval_scratch *w = ch_alloc(sizeof *w);
-    if (!w)
-        return ch_error_set(err, CH_ENOMEM, "out of memory");
-    st = scratch_init(w, sys);
-    if (st) {
-        ch_free(w);
-        return ch_error_set(err, st, "out of memory");
-    }
-    /* The given state and three deterministic perturbations of it. */
-    double xq[CH_MAX_N], yq[CH_MAX_K];
-    for (int trial = 0; trial < 4 && !st; trial++) {
-        for (int i = 0; i < sys->n; i++)
-            xq[i] = x[i] * (1.0 + (trial ? 1e-3 * sin(7.0 * trial + i) : 0.0));
-        for (int s = 0; s < sys->k; s++)
-            yq[s] = y[s] + (trial ? 0.1 * cos(3.0 * trial + s) : 0.0);
-        st = check_at(sys, t, xq, yq, w, report);
-    }
-    scratch_free(w);
-    ch_free(w);
-    if (st)
-        return ch_error_set(err, st, "a system callback failed during the check");
-    return CH_OK;
+    return ch_system_check_kinds(sys, t, x, y, CH_CHECK_ALL, 2000, report, err);
 }

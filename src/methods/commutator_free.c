@@ -164,7 +164,10 @@ static ch_status cf_step(ch_stepper *st, double t, double h, const double *x, co
 }
 
 #define CF_FLAGS (CH_METHOD_EXPLICIT | CH_METHOD_GROUP)
-#define CF_NEEDS (CH_NEED_EXP_ACTION | CH_NEED_CONSTANT_STRUCTURE)
+/* The order conditions (Celledoni, Marthinsen & Owren 2003) hold for a Lie-algebra action
+ * whose exponentials are the operators' flows: both are checked when a stepper is created. */
+#define CF_NEEDS                                                                               \
+    (CH_NEED_EXP_ACTION | CH_NEED_CONSTANT_STRUCTURE | CH_NEED_LIE_ALGEBRA | CH_NEED_EXP_FLOW)
 
 const ch_method ch_method_cf3 = {
     "cf3", "commutator-free Lie group method, 3 stages, 3 exponentials",

@@ -223,7 +223,11 @@ static const ch_rkmk_scheme rkmk3_scheme = {&ch_tableau_heun3, 1, 1};
 static const ch_rkmk_scheme rkmk4_scheme = {&ch_tableau_rk4, 2, 1};
 
 #define RKMK_FLAGS (CH_METHOD_EXPLICIT | CH_METHOD_GROUP)
-#define RKMK_NEEDS (CH_NEED_EXP_ACTION | CH_NEED_CONSTANT_STRUCTURE)
+/* dexp^-1 is written with ad from c_rs^m and the update moves x by the exp action: the order
+ * holds when the operators are that Lie algebra's action and exp_action its flow (checked when
+ * a stepper is created; with [X_r, X_s] != c_rs^m X_m rkmk3 and rkmk4 fall to order 2). */
+#define RKMK_NEEDS                                                                             \
+    (CH_NEED_EXP_ACTION | CH_NEED_CONSTANT_STRUCTURE | CH_NEED_LIE_ALGEBRA | CH_NEED_EXP_FLOW)
 
 const ch_method ch_method_rkmk1 = {
     "rkmk1", "Lie-Euler: x by exp_action(h eta), y by explicit Euler",

@@ -238,7 +238,8 @@ ch_status ch_split_seq_run(ch_stepper *st, const ch_split_seq *seq, double t, do
         else
             st->counters.exp_evals++;
         double tau = t + sg->time * h;
-        if (pc->flow(sys->ctx, pc, tau, sg->a * h, xn, yn))
+        if (pc->system_flow ? pc->system_flow(sys, pc, tau, sg->a * h, xn, yn)
+                            : pc->flow(sys->ctx, pc, tau, sg->a * h, xn, yn))
             return ch_stepper_fail(st, CH_ECALLBACK,
                                    "the flow of piece %s failed at t = %.17g (flow %d of %d, "
                                    "time %.17g)",

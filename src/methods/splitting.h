@@ -11,7 +11,10 @@
 #define CH_SPLIT_STRANG_FLAGS                                                                  \
     (CH_METHOD_EXPLICIT | CH_METHOD_SYMMETRIC | CH_METHOD_SYMPLECTIC | CH_METHOD_GROUP |       \
      CH_METHOD_MOMENTUM)
-#define CH_SPLIT_NEEDS CH_NEED_PIECES
+/* A splitting's order rests only on each piece's flow being exact; the generic axis pieces
+ * (ch_piece_set_attach) move x by the exp action, so where the system has one it is checked to
+ * be the operators' flow. The commutators are not used: no CH_NEED_LIE_ALGEBRA. */
+#define CH_SPLIT_NEEDS (CH_NEED_PIECES | CH_NEED_EXP_FLOW)
 
 /* Most pieces of a system a splitting uses in its outer group. */
 #define CH_SPLIT_MAX_OUTER 8
