@@ -90,7 +90,11 @@ static void gsl_fixed_run(bench_solver *sv, const bench_scene *sc, double T, dou
     load_state(sc, s);
     p->ctx.evals = 0;
     gsl_odeiv2_step_reset(p->step);
-    long n = (long)ceil(T / h * (1.0 - 1e-12));
+    long n;
+    if (ch_step_count(0.0, T, h, &n)) {
+        finish(out, s, 0, 0, CH_ESTEP, "no step count for this T and h");
+        return;
+    }
     int status = 0;
     if (obs)
         obs->fn(obs->ctx, 0.0, s, s + 4);

@@ -100,7 +100,13 @@ static void fused_run(bench_solver *sv, const bench_scene *sc, double T, double 
     double s[7];
     memcpy(s, sc->x0, 4 * sizeof(double));
     memcpy(s + 4, sc->y0, 3 * sizeof(double));
-    long n = (long)ceil(T / h * (1.0 - 1e-12));
+    long n;
+    if (ch_step_count(0.0, T, h, &n)) {
+        out->status = CH_ESTEP;
+        snprintf(out->message, sizeof out->message, "no step count for T = %g, h = %g", T, h);
+        out->steps = 0;
+        return;
+    }
     if (obs)
         obs->fn(obs->ctx, 0.0, s, s + 4);
     for (long i = 0; i < n; i++) {

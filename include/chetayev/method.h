@@ -131,6 +131,14 @@ typedef struct ch_observer {
     long every;
 } ch_observer;
 
+/* The number of fixed steps of size h > 0 from t0 to t1 (0 when t1 == t0), into *nsteps: the
+ * smallest n with n h >= |t1 - t0|, up to a slack of min(1e-12 n, 1e-6) steps that absorbs the
+ * rounding of the span and of the division (so T = N h gives N steps and never N - 1 or
+ * N + 1, for any t0). The step i starts at t0 + i h, the last one is trimmed to land on t1.
+ * CH_ESTEP when h is not positive and finite or the count exceeds 9e15 (double cannot count
+ * further), CH_ENONFINITE when t0 or t1 is not finite. Used by ch_integrate and the bench. */
+ch_status ch_step_count(double t0, double t1, double h, long *nsteps);
+
 /* Fixed-step driver from *t to t1 with step h > 0 (direction from the sign of t1 - *t); the
  * last step is trimmed to land on t1, and times are t0 + i h (not accumulated). The state is
  * validated first (finite, constraints within 1e-12) unless it is the state this stepper last

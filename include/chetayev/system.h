@@ -121,6 +121,8 @@ typedef struct ch_system {
     int n_invariants;
     const char *const *invariant_names;
     int (*invariants)(void *ctx, double t, const double *x, const double *y, double *values);
+    /* Optional: n_constraints names (e.g. "|lambda|^2 - 1") for messages; NULL: numbered. */
+    const char *const *constraint_names;
 } ch_system;
 
 /* Checks that a system description is complete and its dimensions are in range. */

@@ -82,10 +82,11 @@ enum {
     CH_CHECK_ALL = 15u
 };
 
-/* ch_system_check restricted to the given kinds, with flow_steps RK4 steps for the reference
- * flow; sys valid, x, y and report non-NULL and finite. The verdict as ch_system_check's. */
+/* ch_system_check restricted to the given kinds, at the state and trials - 1 (0..3) of its
+ * perturbations, with flow_steps RK4 steps for the reference flow; sys valid, x, y and report
+ * non-NULL and finite. The verdict as ch_system_check's. */
 ch_status ch_system_check_kinds(const ch_system *sys, double t, const double *x,
-                                const double *y, unsigned kinds, int flow_steps,
+                                const double *y, unsigned kinds, int trials, int flow_steps,
                                 ch_check_report *report, ch_error *err);
 
 /* True when every entry is finite. */

@@ -164,8 +164,10 @@ static ch_status probe_state(const ch_system *sys, double *x, double *y)
  * orders below CH_CHECK_TOLERANCE, at a tenth of ch_system_check's cost. */
 #define CREATE_FLOW_STEPS 200
 
-/* CH_NEED_LIE_ALGEBRA and CH_NEED_EXP_FLOW: ch_system_check's measures of the commutators and
- * the exp action, once, at a probe state at t = 0 and three perturbations of it. */
+/* CH_NEED_LIE_ALGEBRA and CH_NEED_EXP_FLOW: ch_system_check's measures, once, at t = 0: the
+ * commutators at a probe state and three perturbations of it (cheap: 4 k (k - 1) operator
+ * calls each), the exp action at the probe state (4 x CREATE_FLOW_STEPS operator calls, most
+ * of the check's cost: about 40 us for the heavy top). */
 static ch_status check_structure_needs(const ch_method *m, const ch_system *sys, ch_error *err)
 {
     unsigned kinds = 0;
@@ -182,9 +184,15 @@ static ch_status check_structure_needs(const ch_method *m, const ch_system *sys,
                             "%s needs its operators checked, but %s's projection failed at "
                             "the probe state",
                             m->name, sname);
-    ch_check_report r;
+    ch_check_report r, rx = {.exp_action = -1.0};
     ch_error e;
-    ch_status st = ch_system_check_kinds(sys, 0.0, x, y, kinds, CREATE_FLOW_STEPS, &r, &e);
+    ch_status st = ch_system_check_kinds(sys, 0.0, x, y, kinds & CH_CHECK_COMMUTATORS, 4,
+                                         CREATE_FLOW_STEPS, &r, &e);
+    if ((!st || st == CH_ECHECK) && (kinds & CH_CHECK_EXP)) {
+        ch_status sx = ch_system_check_kinds(sys, 0.0, x, y, CH_CHECK_EXP, 1, CREATE_FLOW_STEPS,
+                                             &rx, &e);
+        st = st ? st : sx;
+    }
     if (st == CH_ENOMEM)
         return ch_error_set(err, st, "out of memory checking %s for %s", sname, m->name);
     if (st && st != CH_ECHECK)
@@ -199,11 +207,11 @@ static ch_status check_structure_needs(const ch_method *m, const ch_system *sys,
                             m->name, sname, r.commutator > r.commutator_0 ? r.commutator
                                                                           : r.commutator_0,
                             r.tolerance);
-    if (r.exp_action > r.tolerance)
+    if (rx.exp_action > rx.tolerance)
         return ch_error_set(err, CH_EUNSUPPORTED,
                             "%s needs exp_action to be the flow of sum xi_s X_s; %s's misses "
                             "it by %.3g (tolerance %.2g)",
-                            m->name, sname, r.exp_action, r.tolerance);
+                            m->name, sname, rx.exp_action, rx.tolerance);
     return CH_OK;
 }
 
@@ -346,13 +354,40 @@ ch_status ch_state_validate(const ch_system *sys, const double *x, const double 
             if (!isfinite(res[i]))
                 return ch_error_set(err, CH_ENONFINITE, "constraint %d is not finite", i);
             /* a residual of exactly -1 is |lambda|^2 = 0 for the quaternion constraint */
-            if (fabs(res[i]) > tol)
+            if (fabs(res[i]) > tol) {
+                char numbered[32];
+                snprintf(numbered, sizeof numbered, "constraint %d", i);
+                const char *cname = sys->constraint_names && sys->constraint_names[i]
+                                        ? sys->constraint_names[i]
+                                        : numbered;
                 return ch_error_set(err, res[i] == -1.0 ? CH_EZEROQUAT : CH_ENOTUNIT,
-                                    "constraint %d residual %.3e exceeds %.1e (a non-unit "
-                                    "quaternion?)",
-                                    i, res[i], tol);
+                                    "%s of %s: residual %.3e exceeds %.1e (x is off the "
+                                    "constraint manifold)",
+                                    cname, sys->name ? sys->name : "the system", res[i], tol);
+            }
         }
     }
+    return CH_OK;
+}
+
+ch_status ch_step_count(double t0, double t1, double h, long *nsteps)
+{
+    if (!nsteps)
+        return CH_ENULL;
+    *nsteps = 0;
+    if (!isfinite(h) || !(h > 0.0))
+        return CH_ESTEP;
+    if (!isfinite(t0) || !isfinite(t1))
+        return CH_ENONFINITE;
+    const double ratio = fabs(t1 - t0) / h;
+    if (!(ratio <= 9.0e15))
+        return CH_ESTEP;
+    double n = ceil(ratio);
+    /* a relative slack alone (the former ratio (1 - 1e-12)) drops steps once ratio > 1e12 */
+    const double slack = fmin(1e-12 * ratio, 1e-6);
+    if (n >= 1.0 && ratio - (n - 1.0) <= slack)
+        n -= 1.0;
+    *nsteps = (long)n;
     return CH_OK;
 }
 
@@ -376,17 +411,21 @@ ch_status ch_integrate(ch_stepper *s, double *t, double t1, double h, double *x,
     if (st)
         return ch_stepper_fail(s, st, "initial state rejected: %s", e.message);
     const double t0 = *t, span = t1 - t0, dir = span < 0 ? -1.0 : 1.0;
-    /* The tolerance absorbs the rounding of span / h so that T = N h gives N steps. */
-    double ratio = fabs(span) / h;
-    if (ratio > 9.0e15)
-        return ch_stepper_fail(s, CH_ESTEP, "too many steps: |t1 - t0| / h = %g", ratio);
-    long nsteps = (long)ceil(ratio * (1.0 - 1e-12));
+    long nsteps;
+    if (ch_step_count(t0, t1, h, &nsteps))
+        return ch_stepper_fail(s, CH_ESTEP,
+                               "too many steps: |t1 - t0| / h = %g exceeds 9e15 (h = %g)",
+                               fabs(span) / h, h);
+    /* a call that takes no step succeeds: no earlier failure shows */
+    s->message[0] = '\0';
     long every = obs && obs->every > 0 ? obs->every : 1;
     if (obs && obs->fn && obs->fn(obs->ctx, t0, x, y))
         return CH_OK;
     for (long i = 0; i < nsteps; i++) {
         double ti = t0 + dir * (double)i * h;
-        double hi = (i == nsteps - 1) ? t1 - ti : dir * h;
+        /* the last step from the count, not from t1 - ti: where h is below the spacing of
+         * doubles near t0, ti is rounded and t1 - ti would be a step of the wrong size (or 0) */
+        double hi = (i == nsteps - 1) ? dir * (fabs(span) - (double)i * h) : dir * h;
         double tc = ti;
         /* the first step checks the state; later ones start from a state the last step
          * checked (the observer sees it read-only) */

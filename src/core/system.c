@@ -521,7 +521,7 @@ static ch_status check_verdict(const ch_system *sys, ch_check_report *rep, ch_er
 }
 
 ch_status ch_system_check_kinds(const ch_system *sys, double t, const double *x,
-                                const double *y, unsigned kinds, int flow_steps,
+                                const double *y, unsigned kinds, int trials, int flow_steps,
                                 ch_check_report *report, ch_error *err)
 {
     report->commutator = kinds & CH_CHECK_COMMUTATORS ? 0.0 : -1.0;
@@ -536,7 +536,7 @@ ch_status ch_system_check_kinds(const ch_system *sys, double t, const double *x,
     /* The given state and three deterministic perturbations of it. */
     double xq[CH_MAX_N], yq[CH_MAX_K];
     ch_status st = CH_OK;
-    for (int trial = 0; trial < 4 && !st; trial++) {
+    for (int trial = 0; trial < trials && trial < 4 && !st; trial++) {
         for (int i = 0; i < sys->n; i++)
             xq[i] = x[i] * (1.0 + (trial ? 1e-3 * sin(7.0 * trial + i) : 0.0));
         for (int s = 0; s < sys->k; s++)
@@ -559,5 +559,5 @@ ch_status ch_system_check(const ch_system *sys, double t, const double *x, const
         return ch_error_set(err, CH_ENULL, "x, y or report is NULL");
     if (!ch_all_finite(sys->n, x) || !ch_all_finite(sys->k, y) || !isfinite(t))
         return ch_error_set(err, CH_ENONFINITE, "check state is not finite");
-    return ch_system_check_kinds(sys, t, x, y, CH_CHECK_ALL, 2000, report, err);
+    return ch_system_check_kinds(sys, t, x, y, CH_CHECK_ALL, 4, 2000, report, err);
 }

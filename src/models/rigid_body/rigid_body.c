@@ -668,6 +668,8 @@ ch_status ch_rigid_body_init_in_frame(ch_rigid_body *rb, const ch_rigid_body_par
     s->mechanical = potential_only ? &rb->mechanical : NULL;
     s->n_constraints = 1;
     s->constraints = rb_constraints;
+    static const char *const constraint_name[1] = {"|lambda|^2 - 1 (unit quaternion)"};
+    s->constraint_names = constraint_name;
     s->project = rb_project_inplace;
     s->n_invariants = ni;
     s->invariant_names = rb->invariant_names;
