@@ -39,6 +39,9 @@ target_include_directories(chetayev_objects
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   PRIVATE ${CH_PRIVATE_INCLUDE_DIRS})
 target_compile_options(chetayev_objects PRIVATE ${CH_WARNINGS})
+# Hidden by default: the shared library exports what the public headers open with
+# chetayev/api_begin.h (tests/public_surface.sh compares the two lists).
+set_target_properties(chetayev_objects PROPERTIES C_VISIBILITY_PRESET hidden)
 target_link_libraries(chetayev_objects PUBLIC PkgConfig::INIH)
 
 add_library(chetayev_static STATIC $<TARGET_OBJECTS:chetayev_objects>)

@@ -27,3 +27,13 @@ endif()
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FILE:chetayev_cli>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli PROPERTIES LABELS unit)
+# The shared library exports exactly the functions the public headers declare ...
+if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
+  add_test(NAME public_surface COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/public_surface.sh
+           $<TARGET_FILE:chetayev_shared> ${PROJECT_SOURCE_DIR}/include ${CMAKE_C_COMPILER})
+  set_tests_properties(public_surface PROPERTIES LABELS unit)
+  # ... and the check can fail: the static archive keeps every non-static symbol.
+  add_test(NAME public_surface_fail COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/public_surface.sh
+           $<TARGET_FILE:chetayev_static> ${PROJECT_SOURCE_DIR}/include ${CMAKE_C_COMPILER})
+  set_tests_properties(public_surface_fail PROPERTIES WILL_FAIL TRUE LABELS unit)
+endif()

@@ -6,6 +6,7 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+#include "chetayev/api_begin.h"
 
 /* out^m = [a, b]^m = c_rs^m a_r b_s (out must not alias a or b). */
 void ch_bracket(int k, const double *c, const double *a, const double *b, double *out);
@@ -31,6 +32,7 @@ int ch_lu_solve(int d, double *A, double *b);
  * or -1 (and E all NaN) when A has a NaN or Inf entry. */
 int ch_matrix_exp(int d, const double *A, double *E);
 
+#include "chetayev/api_end.h"
 #ifdef __cplusplus
 }
 #endif

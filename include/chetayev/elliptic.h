@@ -8,6 +8,7 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+#include "chetayev/api_begin.h"
 
 /* Jacobi elliptic functions sn, cn, dn of (u | m), 0 <= m <= 1, to round-off. */
 void ch_jacobi_sncndn(double u, double m, double *sn, double *cn, double *dn);
@@ -44,6 +45,7 @@ ch_status ch_euler_top_momenta(const double inertia[3], const double y0[3], doub
  * Safstrom, Zanna 2008: the attitude via the elliptic integral of the third kind). */
 ch_status ch_euler_top_flow(const double inertia[3], double t, double lambda[4], double y[3]);
 
+#include "chetayev/api_end.h"
 #ifdef __cplusplus
 }
 #endif

@@ -10,6 +10,7 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+#include "chetayev/api_begin.h"
 
 /* Properties a method promises. */
 enum ch_method_flag {
@@ -157,6 +158,7 @@ typedef struct ch_allocator {
 /* Replaces the allocator used by every create function (not thread-safe; set it at start). */
 void ch_set_allocator(const ch_allocator *allocator);
 
+#include "chetayev/api_end.h"
 #ifdef __cplusplus
 }
 #endif

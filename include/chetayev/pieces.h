@@ -20,6 +20,7 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+#include "chetayev/api_begin.h"
 
 /* Exact flow for time h of the axis piece y_s^2 / (2 I_s) of sys, in place. With
  * omega = y_s / I_s constant along it, the flow is x <- exp_action(h omega e_s) x and
@@ -98,6 +99,7 @@ typedef struct ch_splitting_spec {
 ch_status ch_splitting_method_init(ch_method *method, const char *name, const char *summary,
                                    const ch_splitting_spec *spec, ch_error *err);
 
+#include "chetayev/api_end.h"
 #ifdef __cplusplus
 }
 #endif

@@ -8,6 +8,7 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+#include "chetayev/api_begin.h"
 
 /* Hamilton product out = a (x) b (out may alias a or b). */
 void ch_quat_mul(const double a[4], const double b[4], double out[4]);
@@ -45,6 +46,7 @@ void ch_quat_from_axis_angle(const double axis[3], double angle, double out[4]);
 /* Angle in [0, pi] of the rotation taking attitude a to b; lambda and -lambda are the same. */
 double ch_quat_distance(const double a[4], const double b[4]);
 
+#include "chetayev/api_end.h"
 #ifdef __cplusplus
 }
 #endif

@@ -16,6 +16,7 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+#include "chetayev/api_begin.h"
 
 #define CH_RB_MAX_EFFECTS 8
 #define CH_RB_MAX_INVARIANTS 8
@@ -154,6 +155,7 @@ ch_rb_keeping ch_rigid_body_invariant_kept(const ch_rigid_body *rb, int i, char 
  * inertial axes; the identity without a rotating frame). */
 void ch_rigid_body_frame_attitude(const ch_rigid_body *rb, double t, double q[4]);
 
+#include "chetayev/api_end.h"
 #ifdef __cplusplus
 }
 #endif

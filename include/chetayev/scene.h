@@ -8,6 +8,7 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+#include "chetayev/api_begin.h"
 
 /* A parsed scene. */
 typedef struct ch_scene {
@@ -38,6 +39,7 @@ ch_status ch_scene_parse(const char *text, const char *name, ch_scene *scene, ch
 ch_status ch_scene_model(const ch_scene *scene, ch_rigid_body *rb, double x[4], double y[3],
                          ch_error *err);
 
+#include "chetayev/api_end.h"
 #ifdef __cplusplus
 }
 #endif

@@ -5,6 +5,7 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+#include "chetayev/api_begin.h"
 
 /* Every library call that can fail returns one of these. CH_OK is zero; failures are negative
  * and each rejected-input class has its own code, so a caller can branch without parsing text. */
@@ -31,6 +32,7 @@ typedef enum ch_status {
 /* A short constant English description of a status, never NULL. */
 const char *ch_status_string(int status);
 
+#include "chetayev/api_end.h"
 #ifdef __cplusplus
 }
 #endif

@@ -13,6 +13,7 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+#include "chetayev/api_begin.h"
 
 /* Largest k for which fixed-size scratch is used by the core (larger k is rejected). */
 #define CH_MAX_K 16
@@ -172,6 +173,7 @@ ch_status ch_system_check(const ch_system *sys, double t, const double *x, const
 ch_status ch_system_invariants(const ch_system *sys, double t, const double *x, const double *y,
                                double *values);
 
+#include "chetayev/api_end.h"
 #ifdef __cplusplus
 }
 #endif
