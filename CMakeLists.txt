@@ -69,12 +69,18 @@ target_include_directories(chetayev_cli PRIVATE ${CH_PRIVATE_INCLUDE_DIRS}
                            ${PROJECT_SOURCE_DIR}/apps/cli ${PROJECT_SOURCE_DIR}/apps/bench)
 target_compile_options(chetayev_cli PRIVATE ${CH_WARNINGS})
 target_link_libraries(chetayev_cli PRIVATE chetayev::chetayev)
+# The installed program finds scenes by name under share/chetayev/scenes, from its own place.
+file(RELATIVE_PATH CH_BIN_TO_SCENES ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_FULL_DATADIR}/chetayev/scenes)
+target_compile_definitions(chetayev_cli PRIVATE CH_BIN_TO_SCENES="${CH_BIN_TO_SCENES}")
 include(apps/bench/peers.cmake OPTIONAL)
 
-# The README's example program, compiled so that it cannot go stale.
-add_executable(example_heavy_top examples/heavy_top.c)
-target_compile_options(example_heavy_top PRIVATE ${CH_WARNINGS})
-target_link_libraries(example_heavy_top PRIVATE chetayev::chetayev)
+# The README's example programs, compiled so that they cannot go stale.
+foreach(ex heavy_top user_system)
+  add_executable(example_${ex} examples/${ex}.c)
+  target_compile_options(example_${ex} PRIVATE ${CH_WARNINGS})
+  target_link_libraries(example_${ex} PRIVATE chetayev::chetayev)
+endforeach()
 
 # Install: library, headers, program, CMake package config and pkg-config file.
 install(TARGETS chetayev_static chetayev_shared chetayev_cli EXPORT chetayevTargets
@@ -93,8 +99,13 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/chetayevConfigVersion.cma
 install(FILES ${PROJECT_BINARY_DIR}/chetayevConfig.cmake
         ${PROJECT_BINARY_DIR}/chetayevConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/chetayev)
-configure_file(cmake/chetayev.pc.in ${PROJECT_BINARY_DIR}/chetayev.pc @ONLY)
+# The .pc file is written at install time for the prefix the install uses (`cmake --install
+# --prefix P`), with absolute paths: right for /usr and for a two-level libdir (lib/<multiarch>).
+configure_file(cmake/chetayev_pc.cmake.in ${PROJECT_BINARY_DIR}/chetayev_pc.cmake @ONLY)
+install(SCRIPT ${PROJECT_BINARY_DIR}/chetayev_pc.cmake)
 install(FILES ${PROJECT_BINARY_DIR}/chetayev.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+install(DIRECTORY scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/chetayev/scenes
+        FILES_MATCHING PATTERN "*.ini")
 
 if(CHETAYEV_TESTS)
   enable_testing()

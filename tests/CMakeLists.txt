@@ -37,3 +37,10 @@ if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
            $<TARGET_FILE:chetayev_static> ${PROJECT_SOURCE_DIR}/include ${CMAKE_C_COMPILER})
   set_tests_properties(public_surface_fail PROPERTIES WILL_FAIL TRUE LABELS unit)
 endif()
+# The README's install step into a temporary prefix, and the examples built against it (not
+# in the sanitizer build: a program outside it cannot link the instrumented static library).
+if(NOT CHETAYEV_SANITIZE)
+  add_test(NAME install COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/install.sh ${PROJECT_BINARY_DIR}
+           ${PROJECT_SOURCE_DIR} ${CMAKE_C_COMPILER})
+  set_tests_properties(install PROPERTIES LABELS unit)
+endif()

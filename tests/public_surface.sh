@@ -8,12 +8,13 @@ set -euo pipefail
 lib=$1 inc=$(cd "$2" && pwd) cc=$3
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-# AddressSanitizer adds an __odr_asan.<name> twin of every global (its one-definition check)
+# AddressSanitizer adds an __odr_asan.<name> twin of every global (its one-definition check);
+# sanitizer runtime hooks are not the library's either
 # (an archive has no dynamic table: its global symbols, what an archive would export, for the
 # check's _fail twin)
 case $lib in *.a) dyn=-g ;; *) dyn=-D ;; esac
 nm $dyn --defined-only "$lib" 2>/dev/null | awk 'NF == 3 && $2 ~ /^[TWiDRBVG]$/ {print $3}' |
-    grep -v '^__odr_asan\.' | grep -v '^_init$' | grep -v '^_fini$' | sort -u > "$tmp/exported"
+    grep -Ev '^_{2,3}(odr_asan|asan|ubsan|sancov)' | grep -v '^_init$' | grep -v '^_fini$' | sort -u > "$tmp/exported"
 [ -s "$tmp/exported" ] || { echo "no exported symbols found in $lib"; exit 1; }
 # The declarations, as the compiler reads them (gcc's -aux-info lists every prototype with the
 # file it came from); static inline functions in headers are not exported and are left out.

@@ -7,6 +7,7 @@
 
 #include "chetayev/chetayev.h"
 #include "cli.h"
+#include "scene_path.h"
 
 /* A mismatch of the self-check is a formula error when it exceeds 1e-6 (1 + scale): the
  * central differences (step 1e-5) are accurate to about 1e-10 of the compared quantities, while
@@ -81,7 +82,7 @@ int ch_cli_check(int argc, char **argv)
     const char *path = argv[0];
     ch_scene sc;
     ch_error err = {0, ""};
-    if (ch_scene_load(path, &sc, &err)) {
+    if (ch_scene_load(path = ch_cli_scene_path(path), &sc, &err)) {
         fprintf(stderr, "chetayev: %s\n", err.message);
         return 1;
     }

@@ -8,6 +8,7 @@
 
 #include "chetayev/chetayev.h"
 #include "cli.h"
+#include "scene_path.h"
 
 static void usage(FILE *f)
 {
@@ -96,7 +97,7 @@ static int cmd_run(int argc, char **argv)
     ch_scene sc;
     ch_error err = {0, ""};
     if (scene_path) {
-        if (ch_scene_load(scene_path, &sc, &err)) {
+        if (ch_scene_load(scene_path = ch_cli_scene_path(scene_path), &sc, &err)) {
             fprintf(stderr, "chetayev: %s\n", err.message);
             return 1;
         }
