@@ -9,20 +9,13 @@
 #include "cli.h"
 #include "scene_path.h"
 
-/* A mismatch of the self-check is a formula error when it exceeds 1e-6 (1 + scale): the
- * central differences (step 1e-5) are accurate to about 1e-10 of the compared quantities, while
- * a wrong term shows at the size of the term itself. */
-#define CHECK_RELATIVE_TOL 1e-6
-
-static int report_line(double t, const ch_check_report *r)
+/* The verdict is the library's (ch_system_check: CH_ECHECK above CH_CHECK_TOLERANCE x the
+ * size of the compared quantities); this prints its figures. */
+static int report_line(double t, const ch_check_report *r, int ok)
 {
-    double tol = CHECK_RELATIVE_TOL * (1.0 + r->scale);
-    /* a negative entry was not checked (no time operator, no exp action) */
-    int ok = r->commutator <= tol && r->commutator_0 <= tol && r->eta <= tol && r->XH <= tol &&
-             r->exp_action <= tol && r->operator_action <= tol;
     printf("  t = %-8.4g commutators %.2e  eta %.2e  X_s H* %.2e  exp_action %.2e  "
-           "operator_action %.2e  (|H*| up to %.3g)  %s\n",
-           t, r->commutator, r->eta, r->XH, r->exp_action, r->operator_action, r->scale,
+           "operator_action %.2e  (tolerance %.2g)  %s\n",
+           t, r->commutator, r->eta, r->XH, r->exp_action, r->operator_action, r->tolerance,
            ok ? "ok" : "MISMATCH");
     if (r->commutator_0 >= 0.0)
         printf("  %-10s [X_0, X_s] against c_0s^m %.2e\n", "", r->commutator_0);
@@ -110,8 +103,9 @@ int ch_cli_check(int argc, char **argv)
     /* Times 0, an arbitrary interior time and the end: the frames' terms depend on t. */
     const double times[3] = {0.0, 0.37 * sc.duration, sc.duration};
     int ok = 1;
-    printf("self-check (ch_system_check at the initial state; tolerance %.0e (1 + |H*|)):\n",
-           CHECK_RELATIVE_TOL);
+    printf("self-check (ch_system_check at the initial state; tolerance %.0e x the size of the "
+           "compared quantities):\n",
+           CH_CHECK_TOLERANCE);
     for (int i = 0; i < 3; i++) {
         if (i > 0 && times[i] == times[i - 1])
             continue;
@@ -123,7 +117,7 @@ int ch_cli_check(int argc, char **argv)
             free(rb);
             return 1;
         }
-        ok &= report_line(times[i], &r) && cs == CH_OK;
+        ok &= report_line(times[i], &r, cs == CH_OK);
         if (cs)
             printf("  %s\n", err.message);
     }
