@@ -184,6 +184,39 @@ static void copied_system_behaves_as_itself(void **state)
     assert_true(compared >= 20);
 }
 
+/* The same for the heavy top: its system copied with ctx pointing to a body with g = 5 runs as
+ * that body, with every method (its pieces and mechanical split read the body through ctx). */
+static void copied_heavy_top_behaves_as_itself(void **state)
+{
+    (void)state;
+    ch_rigid_body a, b;
+    ch_rigid_body_params pa = {{1.3, 1.7, 2.2}, 2.0, {0.3, -0.2, 0.5}, 1, 2.5}, pb = pa;
+    pb.g = 5.0;
+    assert_int_equal(ch_rigid_body_init(&a, &pa, NULL), CH_OK);
+    assert_int_equal(ch_rigid_body_init(&b, &pb, NULL), CH_OK);
+    ch_system copy = a.system;
+    copy.ctx = &b;
+    const double q[4] = {cos(0.3), sin(0.3), 0.0, 0.0}, w[3] = {0.4, -0.7, 1.1};
+    for (int i = 0; i < ch_method_count(); i++) {
+        const ch_method *m = ch_method_at(i);
+        double xs[2][4], ys[2][3];
+        const ch_system *sys[2] = {&b.system, &copy};
+        for (int j = 0; j < 2; j++) {
+            ch_stepper *st = NULL;
+            ch_error err;
+            if (ch_stepper_create(m, sys[j], &st, &err) != CH_OK)
+                fail_msg("%s refused the heavy top: %s", m->name, err.message);
+            assert_int_equal(ch_rigid_body_state(&b, q, w, xs[j], ys[j], NULL), CH_OK);
+            double t = 0.0;
+            assert_int_equal(ch_integrate(st, &t, 0.5, 0.01, xs[j], ys[j], NULL), CH_OK);
+            ch_stepper_destroy(st);
+        }
+        double d = fmax(ch_test_max_diff(4, xs[0], xs[1]), ch_test_max_diff(3, ys[0], ys[1]));
+        if (!(d == 0.0))
+            fail_msg("%s: the copy with g = 5 differs from the g = 5 top by %.3g", m->name, d);
+    }
+}
+
 /* Each deliberate error is caught with its own figure and named in the message. */
 static void check_verdict_names_each_error(void **state)
 {
@@ -343,6 +376,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(pendulum_passes_check),
         cmocka_unit_test(copied_system_behaves_as_itself),
+        cmocka_unit_test(copied_heavy_top_behaves_as_itself),
         cmocka_unit_test(check_verdict_names_each_error),
         cmocka_unit_test(sleigh_refused_by_lie_algebra_methods),
     };

@@ -85,7 +85,7 @@ static void fail_release(void *ctx, void *p)
 
 /* ---- stepping with the contract checked ------------------------------------------------- */
 
-static int is_status(int st) { return st <= 0 && st >= CH_EINVAL; }
+static int is_status(int st) { return st <= 0 && st >= CH_ECHECK; }
 
 static void step_checked(ch_stepper *s, const ch_system *sys, double h, int nsteps, double *t,
                          double *x, double *y)

@@ -26,7 +26,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     ch_error err = {0, ""};
     ch_status st = ch_scene_parse(text, "fuzz.ini", &sc, &err);
     free(text);
-    REQUIRE(st <= 0 && st >= CH_EINVAL);
+    REQUIRE(st <= 0 && st >= CH_ECHECK);
     REQUIRE(memchr(err.message, '\0', sizeof err.message) != NULL);
     if (st) {
         REQUIRE(err.status == st && err.message[0] != '\0');
