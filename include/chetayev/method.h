@@ -83,7 +83,8 @@ const ch_method *ch_method_at(int i);
 const ch_method *ch_method_find(const char *name);
 
 /* CH_OK when the system declares everything the method needs; otherwise CH_EUNSUPPORTED with
- * err naming the missing capability. */
+ * err naming the missing capability. The numerical needs (CH_NEED_LIE_ALGEBRA,
+ * CH_NEED_EXP_FLOW) are checked by ch_stepper_create, not here. */
 ch_status ch_method_supports(const ch_method *method, const ch_system *sys, ch_error *err);
 
 /* Short comma-separated text of a method's flags ("explicit,symmetric,..."), never NULL. */

@@ -184,10 +184,12 @@ static ch_status check_structure_needs(const ch_method *m, const ch_system *sys,
                             "%s needs its operators checked, but %s's projection failed at "
                             "the probe state",
                             m->name, sname);
-    ch_check_report r, rx = {.exp_action = -1.0};
+    ch_check_report r = {.commutator = -1.0, .commutator_0 = -1.0}, rx = {.exp_action = -1.0};
     ch_error e;
-    ch_status st = ch_system_check_kinds(sys, 0.0, x, y, kinds & CH_CHECK_COMMUTATORS, 4,
-                                         CREATE_FLOW_STEPS, &r, &e);
+    ch_status st = CH_OK;
+    if (kinds & CH_CHECK_COMMUTATORS)
+        st = ch_system_check_kinds(sys, 0.0, x, y, CH_CHECK_COMMUTATORS, 4, CREATE_FLOW_STEPS, &r,
+                                   &e);
     if ((!st || st == CH_ECHECK) && (kinds & CH_CHECK_EXP)) {
         ch_status sx = ch_system_check_kinds(sys, 0.0, x, y, CH_CHECK_EXP, 1, CREATE_FLOW_STEPS,
                                              &rx, &e);
