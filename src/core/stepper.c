@@ -161,7 +161,7 @@ static ch_status probe_state(const ch_system *sys, double *x, double *y)
 }
 
 /* Reference flow steps of the creation check: RK4 error ~ |xi|^5 / 200^4 ~ 1e-10 of |x|, four
- * orders below CH_CHECK_TOLERANCE, at a tenth of ch_system_check's cost. */
+ * orders below CH_CHECK_TOLERANCE, a tenth of ch_system_check's 2000. */
 #define CREATE_FLOW_STEPS 200
 
 /* CH_NEED_LIE_ALGEBRA and CH_NEED_EXP_FLOW: ch_system_check's measures, once, at t = 0: the
@@ -186,30 +186,28 @@ static ch_status check_structure_needs(const ch_method *m, const ch_system *sys,
                             m->name, sname);
     ch_check_report r = {.commutator = -1.0, .commutator_0 = -1.0}, rx = {.exp_action = -1.0};
     ch_error e;
-    ch_status st = CH_OK;
+    /* the verdicts are the statuses (CH_ECHECK also for a NaN figure) */
+    ch_status sc = CH_OK, sx = CH_OK;
     if (kinds & CH_CHECK_COMMUTATORS)
-        st = ch_system_check_kinds(sys, 0.0, x, y, CH_CHECK_COMMUTATORS, 4, CREATE_FLOW_STEPS, &r,
+        sc = ch_system_check_kinds(sys, 0.0, x, y, CH_CHECK_COMMUTATORS, 4, CREATE_FLOW_STEPS, &r,
                                    &e);
-    if ((!st || st == CH_ECHECK) && (kinds & CH_CHECK_EXP)) {
-        ch_status sx = ch_system_check_kinds(sys, 0.0, x, y, CH_CHECK_EXP, 1, CREATE_FLOW_STEPS,
-                                             &rx, &e);
-        st = st ? st : sx;
-    }
-    if (st == CH_ENOMEM)
-        return ch_error_set(err, st, "out of memory checking %s for %s", sname, m->name);
-    if (st && st != CH_ECHECK)
+    if ((!sc || sc == CH_ECHECK) && (kinds & CH_CHECK_EXP))
+        sx = ch_system_check_kinds(sys, 0.0, x, y, CH_CHECK_EXP, 1, CREATE_FLOW_STEPS, &rx, &e);
+    if (sc == CH_ENOMEM || sx == CH_ENOMEM)
+        return ch_error_set(err, CH_ENOMEM, "out of memory checking %s for %s", sname, m->name);
+    if ((sc && sc != CH_ECHECK) || (sx && sx != CH_ECHECK))
         return ch_error_set(err, CH_EUNSUPPORTED,
                             "%s needs its operators checked, but a callback of %s failed at "
                             "the probe state",
                             m->name, sname);
-    if (r.commutator > r.tolerance || r.commutator_0 > r.tolerance)
+    if (sc == CH_ECHECK)
         return ch_error_set(err, CH_EUNSUPPORTED,
                             "%s needs [X_r, X_s] = c_rs^m X_m (a Lie-algebra action); %s's "
                             "commutators miss by %.3g (tolerance %.2g)",
                             m->name, sname, r.commutator > r.commutator_0 ? r.commutator
                                                                           : r.commutator_0,
                             r.tolerance);
-    if (rx.exp_action > rx.tolerance)
+    if (sx == CH_ECHECK)
         return ch_error_set(err, CH_EUNSUPPORTED,
                             "%s needs exp_action to be the flow of sum xi_s X_s; %s's misses "
                             "it by %.3g (tolerance %.2g)",
