@@ -15,7 +15,7 @@ typedef struct pendulum {
     double inertia[9], inverse_inertia[9];
     ch_mechanical mechanical;
     ch_piece_set pieces;
-    int flip_XH, reverse_exp; /* deliberate errors for the self-check's verdict */
+    int flip_XH, reverse_exp, nan_exp; /* deliberate errors for the self-check's verdict */
 } pendulum;
 
 /* c_rs^m = epsilon_rsm: [x (x) e_r, x (x) e_s] = x (x) (e_r (x) e_s) for these vector fields */
@@ -71,7 +71,7 @@ static int pend_exp(void *ctx, const double *xi, const double *x, double *out)
                           n[0] * v[1] - n[1] * v[0]};
     const double nv = n[0] * v[0] + n[1] * v[1] + n[2] * v[2];
     for (int i = 0; i < 3; i++)
-        out[i] = v[i] * c + nx[i] * s + n[i] * nv * (1.0 - c);
+        out[i] = p->nan_exp ? NAN : v[i] * c + nx[i] * s + n[i] * nv * (1.0 - c);
     return 0;
 }
 
@@ -265,6 +265,12 @@ static void check_verdict_names_each_error(void **state)
     assert_non_null(strstr(err.message, "exp_action"));
     assert_int_equal(ch_stepper_create_by_name("split-axes", &sys, &st, &err),
                      CH_EUNSUPPORTED);
+    /* a NaN figure is a mismatch, not a pass */
+    pendulum_init(&p, &sys, 2.5);
+    p.nan_exp = 1;
+    assert_int_equal(ch_system_check(&sys, 0.0, pend_x0, pend_y0, &r, &err), CH_ECHECK);
+    assert_int_equal(ch_stepper_create_by_name("rkmk2", &sys, &st, &err), CH_EUNSUPPORTED);
+    assert_non_null(strstr(err.message, "exp_action"));
     /* rk4 uses neither: it integrates the equations as written */
     assert_int_equal(ch_stepper_create_by_name("rk4", &sys, &st, &err), CH_OK);
     ch_stepper_destroy(st);

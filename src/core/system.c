@@ -322,16 +322,19 @@ static void apply_operators(int n, int k, const double *F, const double *v, doub
     }
 }
 
-static double max_abs(double a, double b) { return fabs(a) > b ? fabs(a) : b; }
+/* max(|a|, b) for a mismatch: a NaN stays (a NaN figure must fail the verdict, not vanish). */
+static double max_abs(double a, double b) { return fabs(a) > b || isnan(a) ? fabs(a) : b; }
 
 /* Central-difference step for first derivatives: balances truncation O(e^2) against
  * round-off O(eps/e) for quantities of unit size. */
 #define CHECK_FD_STEP 1e-5
 
+/* The scale grows with the finite sizes only: a NaN shows in its mismatch. */
 static void grow(double *scale, int n, const double *v)
 {
     for (int i = 0; i < n; i++)
-        *scale = max_abs(v[i], *scale);
+        if (fabs(v[i]) > *scale)
+            *scale = fabs(v[i]);
 }
 
 static ch_status check_at(const ch_system *sys, double t, const double *x, const double *y,
@@ -350,7 +353,7 @@ static ch_status check_at(const ch_system *sys, double t, const double *x, const
     memcpy(F, w->F, sizeof(double) * n * k);
     if (sys->hamiltonian(sys->ctx, t, x, y, &H, eta, XH))
         return CH_ECALLBACK;
-    rep->scale = max_abs(H, rep->scale);
+    grow(&rep->scale, 1, &H);
     grow(&rep->scale, n, x);
     grow(&rep->scale, n * k, F);
     grow(&rep->scale, k, eta);
