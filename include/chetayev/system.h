@@ -23,6 +23,10 @@ extern "C" {
 typedef struct ch_error {
     int status;
     char message[256];
+    /* The input at fault as SECTION.KEY of the scene format (docs/scenes.md), e.g.
+     * "body.inertia", so that a scene reader can point at the line; "" when no single input is
+     * at fault or the failure is not about an input. Set by the function that rejected it. */
+    char field[64];
 } ch_error;
 
 /* Operators: F[i*k + s] = X_s x_i (an n x k row-major matrix). When the system has a time
