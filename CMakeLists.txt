@@ -29,10 +29,11 @@ endif()
 # file per family) and the models (src/models/NAME/). No layer includes one above it.
 file(GLOB CH_CORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/core/*.c)
 file(GLOB CH_METHOD_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/methods/*.c)
-file(GLOB CH_MODEL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/models/*/*.c)
+file(GLOB CH_MODEL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/models/*.c
+     ${PROJECT_SOURCE_DIR}/src/models/*/*.c)
 set(CH_LIB_SOURCES ${CH_CORE_SOURCES} ${CH_METHOD_SOURCES} ${CH_MODEL_SOURCES})
 set(CH_PRIVATE_INCLUDE_DIRS ${PROJECT_SOURCE_DIR}/src/core ${PROJECT_SOURCE_DIR}/src/methods
-    ${PROJECT_SOURCE_DIR}/src/models/rigid_body)
+    ${PROJECT_SOURCE_DIR}/src/models ${PROJECT_SOURCE_DIR}/src/models/rigid_body)
 
 add_library(chetayev_objects OBJECT ${CH_LIB_SOURCES})
 target_include_directories(chetayev_objects

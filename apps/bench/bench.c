@@ -64,7 +64,7 @@ static int scene_from(bench_scene *sc, const ch_scene *s, char *msg, size_t len)
     }
     if (ch_rigid_body_init(sc->rb, &s->body, &err) ||
         ch_rigid_body_state(sc->rb, s->quaternion, s->angular_velocity, sc->x0, sc->y0, &err)) {
-        snprintf(msg, len, "%s", err.message);
+        snprintf(msg, len, "%.*s", (int)(len ? len - 1 : 0), err.message);
         return -1;
     }
     return scene_finish(sc, msg, len);
@@ -114,7 +114,7 @@ static int scene_file(bench_scene *sc, const char *path, char *msg, size_t len)
     ch_scene s;
     ch_error err = {0, ""};
     if (ch_scene_load(path, &s, &err)) {
-        snprintf(msg, len, "%s", err.message);
+        snprintf(msg, len, "%.*s", (int)(len ? len - 1 : 0), err.message);
         return -1;
     }
     const char *base = strrchr(path, '/');

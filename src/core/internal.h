@@ -19,6 +19,14 @@ ch_status ch_error_set(ch_error *err, ch_status status, const char *fmt, ...)
 #endif
     ;
 
+/* As ch_error_set, naming the input at fault in err->field ("section.key"). */
+ch_status ch_error_set_at(ch_error *err, ch_status status, const char *field, const char *fmt,
+                          ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+
 /* Non-zero structure coefficients of a constant table, for cheap evaluation. */
 typedef struct ch_sparse_structure {
     int count;

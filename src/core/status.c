@@ -35,6 +35,21 @@ ch_status ch_error_set(ch_error *err, ch_status status, const char *fmt, ...)
         vsnprintf(err->message, sizeof err->message, fmt, ap);
         va_end(ap);
         err->status = status;
+        err->field[0] = '\0';
+    }
+    return status;
+}
+
+ch_status ch_error_set_at(ch_error *err, ch_status status, const char *field, const char *fmt,
+                          ...)
+{
+    if (err) {
+        va_list ap;
+        va_start(ap, fmt);
+        vsnprintf(err->message, sizeof err->message, fmt, ap);
+        va_end(ap);
+        err->status = status;
+        snprintf(err->field, sizeof err->field, "%s", field ? field : "");
     }
     return status;
 }

@@ -420,14 +420,16 @@ static ch_status check_frames(const ch_rb_frames *p, ch_error *err)
     const ch_rb_rotating_frame *r = &p->rotating;
     if (r->enabled) {
         if (!all_finite3(r->omega) || !all_finite3(r->angular_acceleration))
-            return ch_error_set(err, CH_ENONFINITE,
-                                "rotating frame: omega or angular_acceleration is not finite");
+            return ch_error_set_at(err, CH_ENONFINITE,
+                                   all_finite3(r->omega) ? "rotating_frame.angular_acceleration"
+                                                         : "rotating_frame.omega",
+                                   "rotating frame: omega or angular_acceleration is not finite");
         if (norm3(r->omega) == 0.0 && norm3(r->angular_acceleration) == 0.0)
-            return ch_error_set(err, CH_EINVAL,
+            return ch_error_set_at(err, CH_EINVAL, "rotating_frame.omega",
                                 "rotating frame: omega and angular_acceleration are both zero "
                                 "(the frame does not turn)");
         if (!parallel(r->omega, r->angular_acceleration))
-            return ch_error_set(err, CH_EINVAL,
+            return ch_error_set_at(err, CH_EINVAL, "rotating_frame.angular_acceleration",
                                 "rotating frame: angular_acceleration (%g %g %g) is not along "
                                 "omega (%g %g %g); the frame's axis must stay fixed",
                                 r->angular_acceleration[0], r->angular_acceleration[1],
@@ -438,15 +440,16 @@ static ch_status check_frames(const ch_rb_frames *p, ch_error *err)
     if (a->enabled) {
         if (!all_finite3(a->acceleration) || !isfinite(a->amplitude) ||
             !isfinite(a->frequency) || !all_finite3(a->axis) || !all_finite3(a->velocity))
-            return ch_error_set(err, CH_ENONFINITE,
-                                "accelerating frame: a parameter is not finite");
+            return ch_error_set_at(err, CH_ENONFINITE, "accelerating_frame",
+                                   "accelerating frame: a parameter is not finite");
         if (a->amplitude != 0.0 && !(a->frequency > 0.0))
-            return ch_error_set(err, CH_EINVAL,
+            return ch_error_set_at(err, CH_EINVAL, "accelerating_frame.frequency",
                                 "accelerating frame: frequency = %g must be positive with a "
                                 "harmonic amplitude",
                                 a->frequency);
         if (a->amplitude != 0.0 && norm3(a->axis) == 0.0)
-            return ch_error_set(err, CH_EINVAL, "accelerating frame: the harmonic axis is zero");
+            return ch_error_set_at(err, CH_EINVAL, "accelerating_frame.axis",
+                                   "accelerating frame: the harmonic axis is zero");
     }
     return CH_OK;
 }
@@ -564,9 +567,11 @@ ch_status ch_rigid_body_init_in_frame(ch_rigid_body *rb, const ch_rigid_body_par
     const double *I = p->inertia;
     for (int i = 0; i < 3; i++) {
         if (!isfinite(I[i]))
-            return ch_error_set(err, CH_ENONFINITE, "inertia[%d] is not finite", i);
+            return ch_error_set_at(err, CH_ENONFINITE, "body.inertia", "inertia[%d] is not finite",
+                                   i);
         if (!(I[i] > 0.0))
-            return ch_error_set(err, CH_EINERTIA, "inertia[%d] = %g is not positive", i, I[i]);
+            return ch_error_set_at(err, CH_EINERTIA, "body.inertia",
+                                   "inertia[%d] = %g is not positive", i, I[i]);
     }
     /* Triangle inequality of principal moments; equality is a planar body and valid. The
      * slack 1e-12 (A + B + C) admits equality up to the rounding of the inputs. */
@@ -574,15 +579,18 @@ ch_status ch_rigid_body_init_in_frame(ch_rigid_body *rb, const ch_rigid_body_par
     for (int i = 0; i < 3 && !p->allow_nonphysical_inertia; i++) {
         double other = sum - 2.0 * I[i]; /* (I_j + I_k) - I_i */
         if (other < -1e-12 * sum)
-            return ch_error_set(err, CH_EINERTIA,
+            return ch_error_set_at(err, CH_EINERTIA, "body.inertia",
                                 "inertia violates the triangle inequality: %g + %g < %g",
                                 I[(i + 1) % 3], I[(i + 2) % 3], I[i]);
     }
-    if (!isfinite(p->mass) || !isfinite(p->g) || !isfinite(p->center_of_mass[0]) ||
-        !isfinite(p->center_of_mass[1]) || !isfinite(p->center_of_mass[2]))
-        return ch_error_set(err, CH_ENONFINITE, "mass, g or centre of mass is not finite");
+    if (!isfinite(p->mass) || !isfinite(p->g) || !all_finite3(p->center_of_mass))
+        return ch_error_set_at(err, CH_ENONFINITE,
+                               !isfinite(p->mass) ? "body.mass"
+                               : !isfinite(p->g)  ? "gravity.g"
+                                                  : "body.center_of_mass",
+                               "mass, g or centre of mass is not finite");
     if (p->mass < 0.0)
-        return ch_error_set(err, CH_EINVAL, "mass = %g is negative", p->mass);
+        return ch_error_set_at(err, CH_EINVAL, "body.mass", "mass = %g is negative", p->mass);
     if (!frames)
         frames = &inertial;
     ch_status fst = check_frames(frames, err);
@@ -695,12 +703,15 @@ ch_status ch_rigid_body_state(const ch_rigid_body *rb, const double q[4], const 
     if (!rb || !q || !omega || !x || !y)
         return ch_error_set(err, CH_ENULL, "NULL argument");
     if (!ch_all_finite(4, q) || !ch_all_finite(3, omega))
-        return ch_error_set(err, CH_ENONFINITE, "quaternion or angular velocity not finite");
+        return ch_error_set_at(err, CH_ENONFINITE,
+                               ch_all_finite(4, q) ? "initial.angular_velocity"
+                                                   : "initial.quaternion",
+                               "quaternion or angular velocity not finite");
     double n2 = ch_quat_norm2(q);
     if (n2 == 0.0)
-        return ch_error_set(err, CH_EZEROQUAT, "quaternion is zero");
+        return ch_error_set_at(err, CH_EZEROQUAT, "initial.quaternion", "quaternion is zero");
     if (fabs(n2 - 1.0) > 1e-12)
-        return ch_error_set(err, CH_ENOTUNIT, "quaternion is not unit: |q|^2 - 1 = %.3e",
+        return ch_error_set_at(err, CH_ENOTUNIT, "initial.quaternion", "quaternion is not unit: |q|^2 - 1 = %.3e",
                             n2 - 1.0);
     for (int i = 0; i < 4; i++)
         x[i] = q[i];
