@@ -27,3 +27,13 @@ endif()
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FILE:chetayev_cli>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli PROPERTIES LABELS unit)
+
+# Every shipped scene's CSV is bit-identical to the one recorded before the model descriptor.
+add_test(NAME scene_csv COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scene_csv.sh
+         $<TARGET_FILE:chetayev_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(scene_csv PROPERTIES LABELS unit)
+
+# Bad input to `chetayev run`: refused before it starts, no partial file, overrides.
+add_test(NAME cli_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_input.sh
+         $<TARGET_FILE:chetayev_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_input PROPERTIES LABELS unit)

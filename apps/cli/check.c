@@ -1,5 +1,6 @@
-/* `chetayev check SCENE`: reads a scene, builds its model, runs ch_system_check on it and says
- * which effects act, what term each adds to H*, and which invariants the scene keeps and why. */
+/* `chetayev check SCENE`: reads a scene of any model, builds it through the model descriptor,
+ * runs ch_system_check on it, prints what the model says about itself (for the rigid body: its
+ * effects, their terms of H*, its capabilities) and which invariants it keeps and why. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -28,30 +29,10 @@ static int report_line(double t, const ch_check_report *r)
     return ok;
 }
 
-static void print_capabilities(const ch_rigid_body *rb)
+static void print_line(void *ctx, const char *line)
 {
-    const ch_system *s = &rb->system;
-    printf("capabilities:\n");
-    printf("  exp_action       %s\n", s->exp_action ? "yes (closed form, lambda (x) exp(xi))"
-                                                     : "no");
-    printf("  operator_action  %s\n",
-           s->operator_action ? "yes (1/2 lambda (x) (0, eta), in place of F eta)" : "no");
-    if (s->mechanical) {
-        printf("  mechanical split yes: H* = 1/2 y . Iinv y + V(t, x)\n");
-    } else {
-        const char *why = "";
-        for (int i = 0; ch_rigid_body_effect_name(rb, i); i++) {
-            const char *n = ch_rigid_body_effect_name(rb, i);
-            if (!strcmp(n, "rotating_frame"))
-                why = "the rotating frame's term -y . omega_b depends on y";
-            else if (!strcmp(n, "gauge") && !why[0])
-                why = "the gauge shifts y by X f inside the kinetic energy";
-        }
-        printf("  mechanical split no: %s\n", why);
-    }
-    printf("  pieces           %d with exact flows\n", s->n_pieces);
-    for (int p = 0; p < s->n_pieces; p++)
-        printf("    %s\n", s->pieces[p].name ? s->pieces[p].name : "(unnamed)");
+    (void)ctx;
+    printf("%s\n", line);
 }
 
 /* A stepper is created for each method: beyond the declared capabilities, a method may find
@@ -79,35 +60,23 @@ int ch_cli_check(int argc, char **argv)
         return 2;
     }
     const char *path = argv[0];
-    ch_scene sc;
-    ch_error err = {0, ""};
-    if (ch_scene_load(path, &sc, &err)) {
+    ch_error err = {0, "", ""};
+    ch_model_instance inst;
+    if (ch_model_load(path, NULL, 0, &inst, &err)) {
         fprintf(stderr, "chetayev: %s\n", err.message);
         return 1;
     }
-    ch_rigid_body *rb = malloc(sizeof *rb);
-    if (!rb) {
-        fprintf(stderr, "chetayev: out of memory\n");
-        return 1;
-    }
-    double x[4], y[3];
-    if (ch_scene_model(&sc, rb, x, y, &err)) {
-        fprintf(stderr, "chetayev: %s: %s\n", path, err.message);
-        free(rb);
-        return 1;
-    }
-    const ch_system *sys = &rb->system;
-    printf("scene: %s%s\n", path, sc.normalised ? " (quaternion normalised on load)" : "");
-    printf("model: %s (n = %d, k = %d)\n", sys->name, sys->n, sys->k);
-    printf("effects: H* = 1/2 y . Iinv y, then each active effect adds its term\n");
-    if (!ch_rigid_body_effect_name(rb, 0))
-        printf("  (none: a free body)\n");
-    for (int i = 0; ch_rigid_body_effect_name(rb, i); i++)
-        printf("  %-19s %s\n", ch_rigid_body_effect_name(rb, i), ch_rigid_body_effect_term(rb, i));
-    print_capabilities(rb);
+    const ch_system *sys = inst.system;
+    const double *x = inst.x0, *y = inst.y0;
+    printf("scene: %s%s\n", path, inst.notice[0] ? " (see the note on stderr)" : "");
+    if (inst.notice[0])
+        fprintf(stderr, "chetayev: %s\n", inst.notice);
+    printf("model: %s: %s (n = %d, k = %d)\n", inst.model->name, sys->name, sys->n, sys->k);
+    ch_model_describe(&inst, print_line, NULL);
 
-    /* Times 0, an arbitrary interior time and the end: the frames' terms depend on t. */
-    const double times[3] = {0.0, 0.37 * sc.duration, sc.duration};
+    /* The start, an arbitrary interior time and the end: terms may depend on t. */
+    const double T = inst.run.duration, t0 = inst.t0;
+    const double times[3] = {t0, t0 + 0.37 * T, t0 + T};
     int ok = 1;
     printf("self-check (ch_system_check at the initial state; tolerance %.0e (1 + |H*|)):\n",
            CHECK_RELATIVE_TOL);
@@ -117,24 +86,28 @@ int ch_cli_check(int argc, char **argv)
         ch_check_report r;
         if (ch_system_check(sys, times[i], x, y, &r, &err)) {
             fprintf(stderr, "chetayev: %s: self-check failed: %s\n", path, err.message);
-            free(rb);
+            ch_model_instance_free(&inst);
             return 1;
         }
         ok &= report_line(times[i], &r);
     }
 
-    double inv[CH_RB_MAX_INVARIANTS];
-    ch_system_invariants(sys, 0.0, x, y, inv);
-    printf("invariants (value at t = 0; kept = conserved by the exact motion):\n");
+    double inv[CH_MAX_N];
+    if (sys->n_invariants > CH_MAX_N || ch_system_invariants(sys, t0, x, y, inv)) {
+        fprintf(stderr, "chetayev: %s: the invariants could not be evaluated\n", path);
+        ch_model_instance_free(&inst);
+        return 1;
+    }
+    printf("invariants (value at t = %g; kept = conserved by the exact motion):\n", t0);
     for (int i = 0; i < sys->n_invariants; i++) {
         char why[512];
-        ch_rb_keeping k = ch_rigid_body_invariant_kept(rb, i, why, sizeof why);
+        ch_model_keeping k = ch_model_invariant_kept(&inst, i, why, sizeof why);
         printf("  %-17s %-+12.6g %-9s %s\n", sys->invariant_names[i], inv[i],
-               k == CH_RB_KEPT ? "kept" : "NOT KEPT", why);
+               k == CH_MODEL_KEPT ? "kept" : "NOT KEPT", why);
     }
     print_methods(sys);
     printf("result: %s\n", ok ? "the model's derivatives and operators are consistent"
                               : "MISMATCH in the self-check (see above)");
-    free(rb);
+    ch_model_instance_free(&inst);
     return ok ? 0 : 1;
 }

@@ -11,6 +11,9 @@ typedef struct ch_cli_command {
 /* Parses a finite number for option `flag`, printing a message on failure (returns 0). */
 int ch_cli_parse_double(const char *flag, const char *s, double *out);
 
+/* `chetayev run [SCENE]` (run.c). */
+int ch_cli_run(int argc, char **argv);
+
 /* `chetayev check SCENE` (check.c). */
 int ch_cli_check(int argc, char **argv);
 

@@ -15,9 +15,10 @@ static void usage(FILE *f)
             "usage: chetayev COMMAND [options]\n"
             "\n"
             "commands:\n"
-            "  run [SCENE]     integrate a scene (built-in default heavy top without SCENE) and\n"
-            "                  write CSV: t,lambda0..3,p,q,r,energy,area,norm_error\n"
+            "  run [SCENE]     integrate a scene of any model (built-in default heavy top\n"
+            "                  without SCENE) and write CSV: t and the model's columns\n"
             "      --method NAME  --step H  --duration T  --every N  --out FILE\n"
+            "      --set SECTION.KEY=VALUE (a scene key, repeatable)  --max-output MB (200)\n"
             "  methods [NAME]  list the methods (name, order, stages, properties), or one method\n"
             "                  in full: what it preserves, what it needs, its reference\n"
             "  check SCENE     build a scene's model, self-check it, list its effects and\n"
@@ -39,138 +40,6 @@ int ch_cli_parse_double(const char *flag, const char *s, double *out)
     }
     *out = v;
     return 1;
-}
-
-typedef struct csv_out {
-    FILE *f;
-    const ch_rigid_body *rb;
-} csv_out;
-
-static int write_row(void *ctx, double t, const double *x, const double *y)
-{
-    csv_out *o = ctx;
-    double inv[CH_RB_MAX_INVARIANTS], omega[3];
-    ch_system_invariants(&o->rb->system, t, x, y, inv);
-    ch_rigid_body_omega(o->rb, t, x, y, omega);
-    fprintf(o->f, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", t, x[0],
-            x[1], x[2], x[3], omega[0], omega[1], omega[2], inv[CH_RB_ENERGY], inv[CH_RB_AREA],
-            inv[CH_RB_NORM]);
-    return ferror(o->f) ? 1 : 0;
-}
-
-static int cmd_run(int argc, char **argv)
-{
-    const char *scene_path = NULL, *out_path = NULL, *method = NULL;
-    double step = NAN, duration = NAN, every = NAN;
-    for (int i = 0; i < argc; i++) {
-        const char *a = argv[i];
-        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (!strcmp(a, "--method") && v) {
-            method = v;
-            i++;
-        } else if (!strcmp(a, "--out") && v) {
-            out_path = v;
-            i++;
-        } else if (!strcmp(a, "--step") && v) {
-            if (!ch_cli_parse_double(a, v, &step))
-                return 2;
-            i++;
-        } else if (!strcmp(a, "--duration") && v) {
-            if (!ch_cli_parse_double(a, v, &duration))
-                return 2;
-            i++;
-        } else if (!strcmp(a, "--every") && v) {
-            if (!ch_cli_parse_double(a, v, &every))
-                return 2;
-            i++;
-        } else if (a[0] == '-' && a[1]) {
-            fprintf(stderr, "chetayev run: unknown option or missing value: %s\n", a);
-            return 2;
-        } else if (!scene_path) {
-            scene_path = a;
-        } else {
-            fprintf(stderr, "chetayev run: more than one scene given (%s)\n", a);
-            return 2;
-        }
-    }
-    ch_scene sc;
-    ch_error err = {0, ""};
-    if (scene_path) {
-        if (ch_scene_load(scene_path, &sc, &err)) {
-            fprintf(stderr, "chetayev: %s\n", err.message);
-            return 1;
-        }
-        if (sc.normalised)
-            fprintf(stderr, "chetayev: %s: quaternion had norm %.17g; normalised on load\n",
-                    scene_path, sc.normalisation);
-    } else {
-        ch_scene_default(&sc);
-    }
-    if (method)
-        snprintf(sc.method, sizeof sc.method, "%s", method);
-    if (!isnan(step)) {
-        if (!(step > 0.0)) {
-            fprintf(stderr, "chetayev: --step must be positive, got %g\n", step);
-            return 2;
-        }
-        sc.step = step;
-    }
-    if (!isnan(duration)) {
-        if (!(duration >= 0.0)) {
-            fprintf(stderr, "chetayev: --duration must not be negative, got %g\n", duration);
-            return 2;
-        }
-        sc.duration = duration;
-    }
-    if (!isnan(every)) {
-        if (!(every >= 1.0) || every != floor(every) || every > 1e15) {
-            fprintf(stderr, "chetayev: --every needs a whole number >= 1, got %g\n", every);
-            return 2;
-        }
-        sc.output_every = (long)every;
-    }
-
-    ch_rigid_body *rb = malloc(sizeof *rb);
-    if (!rb) {
-        fprintf(stderr, "chetayev: out of memory\n");
-        return 1;
-    }
-    double x[4], y[3];
-    ch_stepper *st = NULL;
-    int rc = 1;
-    if (ch_rigid_body_init_in_frame(rb, &sc.body, &sc.frames, &err) ||
-        ch_rigid_body_state(rb, sc.quaternion, sc.angular_velocity, x, y, &err) ||
-        ch_stepper_create_by_name(sc.method, &rb->system, &st, &err)) {
-        fprintf(stderr, "chetayev: %s%s%s\n", scene_path ? scene_path : "", scene_path ? ": " : "",
-                err.message);
-        free(rb);
-        return 1;
-    }
-    FILE *f = stdout;
-    if (out_path && !(f = fopen(out_path, "w"))) {
-        fprintf(stderr, "chetayev: cannot write %s: %s\n", out_path, strerror(errno));
-        goto done;
-    }
-    fprintf(f, "t,lambda0,lambda1,lambda2,lambda3,p,q,r,energy,area,norm_error\n");
-    csv_out o = {f, rb};
-    ch_observer obs = {write_row, &o, sc.output_every};
-    double t = 0.0;
-    ch_status s = ch_integrate(st, &t, sc.duration, sc.step, x, y, &obs);
-    if (s) {
-        fprintf(stderr, "chetayev: %s: %s\n", ch_status_string(s), ch_stepper_message(st));
-    } else if (ferror(f)) {
-        fprintf(stderr, "chetayev: write error\n");
-    } else {
-        rc = 0;
-    }
-    if (f != stdout && fclose(f) && rc == 0) {
-        fprintf(stderr, "chetayev: cannot close %s\n", out_path);
-        rc = 1;
-    }
-done:
-    ch_stepper_destroy(st);
-    free(rb);
-    return rc;
 }
 
 static void print_needs(unsigned needs)
@@ -223,7 +92,7 @@ static int cmd_methods(int argc, char **argv)
 }
 
 static const ch_cli_command commands[] = {
-    {"run", cmd_run},
+    {"run", ch_cli_run},
     {"methods", cmd_methods},
     CH_CLI_EXTRA_COMMANDS};
 

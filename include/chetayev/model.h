@@ -141,6 +141,9 @@ typedef struct ch_model {
      * s = (x, y) (n + k values), the one function the bench's peers and fused kernels call; it
      * must agree with ch_system_rhs. Non-zero when this instance has none. */
     int (*hand_rhs)(const void *data, double t, const double *s, double *ds);
+    /* Optional (NULL: none): builds the model's built-in example without a scene (what
+     * `chetayev run` integrates when given no scene), as build does. */
+    ch_status (*build_default)(ch_model_instance *inst, ch_error *err);
 } ch_model;
 
 /* One built system with its start. Filled by ch_model_build, released by
@@ -182,6 +185,10 @@ ch_status ch_model_load(const char *path, const char *const *overrides, int n_ov
 /* ch_scene_text_parse, the overrides in order, ch_model_build. */
 ch_status ch_model_parse(const char *text, const char *name, const char *const *overrides,
                          int n_overrides, ch_model_instance *inst, ch_error *err);
+
+/* Builds the built-in example of the model of this name (NULL: the first registered model,
+ * the rigid body's heavy top of ch_scene_default); CH_EUNSUPPORTED when it has none. */
+ch_status ch_model_default(const char *name, ch_model_instance *inst, ch_error *err);
 
 /* Releases what ch_model_build made (a zeroed or freed instance is allowed). */
 void ch_model_instance_free(ch_model_instance *inst);

@@ -197,6 +197,29 @@ ch_status ch_model_parse(const char *text, const char *name, const char *const *
     return st ? st : apply(scene, overrides, n_overrides, inst, err);
 }
 
+ch_status ch_model_default(const char *name, ch_model_instance *inst, ch_error *err)
+{
+    if (!inst)
+        return ch_error_set(err, CH_ENULL, "instance is NULL");
+    memset(inst, 0, sizeof *inst);
+    const ch_model *m = name ? ch_model_find(name) : registry[0];
+    if (!m)
+        return ch_error_set(err, CH_EINVAL, "no model '%s'", name);
+    if (!m->build_default)
+        return ch_error_set(err, CH_EUNSUPPORTED, "the %s model has no built-in example",
+                            m->name);
+    inst->model = m;
+    ch_status st = m->build_default(inst, err);
+    if (st) {
+        if (inst->data && m->destroy)
+            m->destroy(inst->data);
+        memset(inst, 0, sizeof *inst);
+        return st;
+    }
+    inst->model = m;
+    return CH_OK;
+}
+
 void ch_model_instance_free(ch_model_instance *inst)
 {
     if (!inst)

@@ -20,6 +20,26 @@ static const char *const columns[] = {"lambda0", "lambda1", "lambda2", "lambda3"
                                       "q",       "r",       "energy",  "area",    "norm_error"};
 static const char *const required[] = {"body", NULL};
 
+/* The instance's view of a built body and start. */
+static void rb_finish(rb_data *d, ch_model_instance *inst, const char *name)
+{
+    inst->system = &d->rb.system;
+    inst->t0 = 0.0;
+    memcpy(inst->x0, d->x0, sizeof d->x0);
+    memcpy(inst->y0, d->y0, sizeof d->y0);
+    inst->n_columns = (int)(sizeof columns / sizeof columns[0]);
+    for (int i = 0; i < inst->n_columns; i++)
+        inst->columns[i] = columns[i];
+    if (d->scene.normalised)
+        snprintf(inst->notice, sizeof inst->notice,
+                 "%s: quaternion had norm %.17g; normalised on load", name,
+                 d->scene.normalisation);
+    inst->run.step = d->scene.step;
+    inst->run.duration = d->scene.duration;
+    inst->run.output_every = d->scene.output_every;
+    snprintf(inst->run.method, sizeof inst->run.method, "%s", d->scene.method);
+}
+
 static ch_status rb_build(const ch_scene_text *t, ch_model_instance *inst, ch_error *err)
 {
     rb_data *d = ch_calloc(1, sizeof *d);
@@ -31,18 +51,22 @@ static ch_status rb_build(const ch_scene_text *t, ch_model_instance *inst, ch_er
         return st;
     if ((st = ch_scene_model(&d->scene, &d->rb, d->x0, d->y0, err)))
         return ch_scene_text_locate(t, err);
-    inst->system = &d->rb.system;
-    inst->t0 = 0.0;
-    memcpy(inst->x0, d->x0, sizeof d->x0);
-    memcpy(inst->y0, d->y0, sizeof d->y0);
-    inst->n_columns = (int)(sizeof columns / sizeof columns[0]);
-    for (int i = 0; i < inst->n_columns; i++)
-        inst->columns[i] = columns[i];
-    if (d->scene.normalised)
-        snprintf(inst->notice, sizeof inst->notice,
-                 "%s: quaternion had norm %.17g; normalised on load", ch_scene_text_name(t),
-                 d->scene.normalisation);
+    rb_finish(d, inst, ch_scene_text_name(t));
     return CH_OK;
+}
+
+/* The heavy top of ch_scene_default. */
+static ch_status rb_build_default(ch_model_instance *inst, ch_error *err)
+{
+    rb_data *d = ch_calloc(1, sizeof *d);
+    if (!d)
+        return ch_error_set(err, CH_ENOMEM, "out of memory");
+    inst->data = d;
+    ch_scene_default(&d->scene);
+    ch_status st = ch_scene_model(&d->scene, &d->rb, d->x0, d->y0, err);
+    if (!st)
+        rb_finish(d, inst, "built-in default");
+    return st;
 }
 
 static void rb_destroy(void *data) { ch_free(data); }
@@ -166,4 +190,5 @@ const ch_model ch_model_rigid_body = {
     rb_kept,
     rb_describe,
     rb_reference,
-    rb_hand_rhs};
+    rb_hand_rhs,
+    rb_build_default};
