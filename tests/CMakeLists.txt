@@ -37,3 +37,7 @@ set_tests_properties(scene_csv PROPERTIES LABELS unit)
 add_test(NAME cli_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_input.sh
          $<TARGET_FILE:chetayev_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_input PROPERTIES LABELS unit)
+
+# test_model steps one shared system from two threads.
+find_package(Threads REQUIRED)
+target_link_libraries(test_model PRIVATE Threads::Threads)

@@ -473,6 +473,7 @@ static void effect_calls_are_zero_for_absent_effects(void **state)
         ch_rigid_body rb;
         double x[4], y[3];
         assert_int_equal(ch_scene_model(&sc, &rb, x, y, &err), CH_OK);
+        ch_rigid_body_count_effects(&rb, 1);
         ch_stepper *s = NULL;
         assert_int_equal(ch_stepper_create_by_name("rk4", &rb.system, &s, NULL), CH_OK);
         double t = 0.0;

@@ -340,6 +340,7 @@ static void written_out_hamiltonian_is_the_effects_sum(void **state)
     (void)state;
     ch_rigid_body rb;
     general_top(&rb);
+    ch_rigid_body_count_effects(&rb, 1);
     assert_true(rb.system.hamiltonian != ch_rb_hamiltonian_by_effects);
     for (int trial = 0; trial < 200; trial++) {
         double x[4], y[3], H1, H2, e1[3], e2[3], X1[3], X2[3];

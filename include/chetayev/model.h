@@ -144,6 +144,9 @@ typedef struct ch_model {
     /* Optional (NULL: none): builds the model's built-in example without a scene (what
      * `chetayev run` integrates when given no scene), as build does. */
     ch_status (*build_default)(ch_model_instance *inst, ch_error *err);
+    /* Bytes at an instance's data: all of it stays bit-identical while steppers run (tests
+     * compare it before and after). */
+    size_t data_size;
 } ch_model;
 
 /* One built system with its start. Filled by ch_model_build, released by

@@ -87,7 +87,9 @@ typedef enum ch_rb_keeping {
 } ch_rb_keeping;
 
 /* The model. Caller-owned; its `system` points back into it, so do not move it after
- * ch_rigid_body_init (copy by re-initialising). Read-only after init except effect_calls. */
+ * ch_rigid_body_init (copy by re-initialising). Read-only after init: any number of steppers
+ * (threads, ensemble members) may evaluate one body at once. The one exception is the
+ * diagnostic ch_rigid_body_count_effects, off unless asked for. */
 typedef struct ch_rigid_body {
     ch_rigid_body_params params;
     ch_rb_frames frames;
@@ -101,7 +103,10 @@ typedef struct ch_rigid_body {
     unsigned cases;             /* ch_rb_case bits */
     int n_effects;
     const ch_rb_effect *effects[CH_RB_MAX_EFFECTS];
-    unsigned long effect_calls[CH_RB_MAX_EFFECTS]; /* evaluations of each effect's terms */
+    /* Evaluations of each effect's terms, counted only while count_effects is set (a
+     * single-threaded diagnostic: counting writes to the body during evaluation). */
+    unsigned long effect_calls[CH_RB_MAX_EFFECTS];
+    int count_effects;
     const char *invariant_names[CH_RB_MAX_INVARIANTS];
     ch_mechanical mechanical;
     ch_piece pieces[CH_RB_MAX_PIECES];
@@ -141,8 +146,14 @@ const char *ch_rigid_body_effect_name(const ch_rigid_body *rb, int i);
 /* The term the i-th active effect adds to H* (one line of text), or NULL past the last. */
 const char *ch_rigid_body_effect_term(const ch_rigid_body *rb, int i);
 
+/* Starts (on non-zero) or stops counting effect evaluations, and zeroes the counts. Counting
+ * writes to the body while it is evaluated: use it with one stepper in one thread only (tests
+ * that an absent effect is never evaluated); it is off after init, so a body is read-only. */
+void ch_rigid_body_count_effects(ch_rigid_body *rb, int on);
+
 /* How often the effect of this name was evaluated through the system's callbacks (hamiltonian,
- * mechanical potential, invariants); 0 for an effect the model does not contain. */
+ * mechanical potential, invariants, pieces) since ch_rigid_body_count_effects turned counting
+ * on; 0 for an effect the model does not contain, and 0 when counting is off. */
 unsigned long ch_rigid_body_effect_calls(const ch_rigid_body *rb, const char *name);
 
 /* Whether the exact motion of this model keeps invariant i (an index into

@@ -7,7 +7,8 @@
 #include "chetayev/model.h"
 
 #define CH_MODEL_LIST(X)                                                                       \
-    X(ch_model_rigid_body)
+    X(ch_model_rigid_body)                                                                     \
+    X(ch_model_spherical_pendulum)
 
 #define CH_MODEL_DECLARE(m) extern const ch_model m;
 CH_MODEL_LIST(CH_MODEL_DECLARE)

@@ -191,4 +191,5 @@ const ch_model ch_model_rigid_body = {
     rb_describe,
     rb_reference,
     rb_hand_rhs,
-    rb_build_default};
+    rb_build_default,
+    sizeof(rb_data)};

@@ -214,7 +214,8 @@ static int rb_potential(void *ctx, double t, const double *x, double *V, double 
     for (int e = 0; e < rb->n_effects; e++) {
         if (!rb->effects[e]->potential)
             continue; /* only the potential terms: this is V of H* = T + V + (the rest) */
-        rb->effect_calls[e]++;
+        if (rb->count_effects)
+            rb->effect_calls[e]++;
         rb->effects[e]->potential(rb, t, x, &ev, V, XV);
     }
     return 0;
@@ -276,7 +277,7 @@ static int rb_hamiltonian(void *ctx, double t, const double *x, const double *y,
                           double *eta, double *XH)
 {
     ch_rigid_body *rb = ctx;
-    rb_evaluate(rb, rb->effect_calls, t, x, y, H, eta, XH);
+    rb_evaluate(rb, rb->count_effects ? rb->effect_calls : NULL, t, x, y, H, eta, XH);
     return 0;
 }
 
@@ -290,7 +291,8 @@ static int rb_hamiltonian_gravity(void *ctx, double t, const double *x, const do
     ch_rigid_body *rb = ctx;
     const double *Iinv = rb->inverse_inertia, *w = rb->weight_moment;
     double g[3];
-    rb->effect_calls[0]++;
+    if (rb->count_effects)
+        rb->effect_calls[0]++;
     ch_quat_vertical(x, g);
     eta[0] = Iinv[0] * y[0];
     eta[1] = Iinv[4] * y[1];
@@ -330,7 +332,7 @@ static int rb_piece_frame(void *ctx, const ch_piece *piece, double t, double h, 
     ch_quat_exp(th, q);
     ch_quat_mul(q, x, x);
     for (int e = 0; e < rb->n_effects; e++)
-        if (rb->effects[e] == &ch_rb_effect_rotating_frame)
+        if (rb->effects[e] == &ch_rb_effect_rotating_frame && rb->count_effects)
             rb->effect_calls[e]++;
     return 0;
 }
@@ -509,7 +511,8 @@ static int rb_piece_kick(void *ctx, const ch_piece *piece, double t, double h, d
          * (the same operations, so the same bits) */
         const double *w = rb->weight_moment;
         double g[3];
-        rb->effect_calls[0]++;
+        if (rb->count_effects)
+            rb->effect_calls[0]++;
         ch_quat_vertical(x, g);
         y[0] -= h * (0.0 + (w[1] * g[2] - w[2] * g[1]));
         y[1] -= h * (0.0 + (w[2] * g[0] - w[0] * g[2]));
@@ -745,6 +748,14 @@ const char *ch_rigid_body_effect_term(const ch_rigid_body *rb, int i)
     if (!rb || i < 0 || i >= rb->n_effects)
         return NULL;
     return rb->effects[i]->term;
+}
+
+void ch_rigid_body_count_effects(ch_rigid_body *rb, int on)
+{
+    if (!rb)
+        return;
+    rb->count_effects = on != 0;
+    memset(rb->effect_calls, 0, sizeof rb->effect_calls);
 }
 
 unsigned long ch_rigid_body_effect_calls(const ch_rigid_body *rb, const char *name)
