@@ -72,12 +72,13 @@ static void scene_load_and_parse(void **state)
     scene_list *l = test_malloc(sizeof *l);
     shipped_scenes(l);
     for (int i = 0; i < l->n; i++) {
-        ch_scene sc;
+        ch_model_instance inst; /* every model's scene, through the descriptor */
         ch_error err;
         long k;
         for (k = 0; k < MAX_POINTS; k++) {
             fail_at(k);
-            ch_status st = ch_scene_load(l->path[i], &sc, &err);
+            ch_status st = ch_model_load(l->path[i], NULL, 0, &inst, &err);
+            ch_model_instance_free(&inst);
             end_run();
             if (st == CH_OK)
                 break;
@@ -85,7 +86,7 @@ static void scene_load_and_parse(void **state)
             assert_non_null(strstr(err.message, "memory"));
         }
         assert_true(k >= 1 && k < MAX_POINTS); /* loading allocates, and at last succeeds */
-        /* the same text through ch_scene_parse */
+        /* the same text through ch_model_parse */
         FILE *f = fopen(l->path[i], "rb");
         assert_non_null(f);
         char text[8192];
@@ -94,7 +95,8 @@ static void scene_load_and_parse(void **state)
         text[len] = '\0';
         for (k = 0; k < MAX_POINTS; k++) {
             fail_at(k);
-            ch_status st = ch_scene_parse(text, l->path[i], &sc, &err);
+            ch_status st = ch_model_parse(text, l->path[i], NULL, 0, &inst, &err);
+            ch_model_instance_free(&inst);
             end_run();
             if (st == CH_OK)
                 break;
@@ -179,13 +181,10 @@ static void stepper_create_every_method(void **state)
     int covered[256] = {0};
     assert_true(ch_method_count() <= 256);
     for (int i = 0; i < l->n; i++) {
-        ch_scene sc;
-        assert_int_equal(ch_scene_load(l->path[i], &sc, NULL), CH_OK);
-        ch_rigid_body *rb = test_malloc(sizeof *rb);
-        double x[4], y[3];
-        assert_int_equal(ch_scene_model(&sc, rb, x, y, NULL), CH_OK); /* frames included */
-        create_every_method(&rb->system, l->path[i], covered);
-        test_free(rb);
+        ch_model_instance inst; /* any model, frames included */
+        assert_int_equal(ch_model_load(l->path[i], NULL, 0, &inst, NULL), CH_OK);
+        create_every_method(inst.system, l->path[i], covered);
+        ch_model_instance_free(&inst);
     }
     ch_rigid_body *rb = test_malloc(sizeof *rb);
     double x[4], y[3];
