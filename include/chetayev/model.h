@@ -147,6 +147,9 @@ typedef struct ch_model {
     /* Bytes at an instance's data: all of it stays bit-identical while steppers run (tests
      * compare it before and after). */
     size_t data_size;
+    /* Optional (NULL: none): further key tables, each ended like `keys`, the list ended by
+     * NULL, for a model assembled from parts (the rigid body's effects own their keys). */
+    const ch_model_key *const *key_tables;
 } ch_model;
 
 /* One built system with its start. Filled by ch_model_build, released by

@@ -44,14 +44,24 @@ static const ch_model_key *find_key(const ch_model_key *keys, const char *sectio
     return NULL;
 }
 
+static int model_has(const ch_model *m, const char *section, const char *key)
+{
+    if (find_key(common_keys, section, key) || find_key(m->keys, section, key))
+        return 1;
+    for (const ch_model_key *const *t = m->key_tables; t && *t; t++)
+        if (find_key(*t, section, key))
+            return 1;
+    return 0;
+}
+
 static int known_section(const ch_model *m, const char *section)
 {
-    return find_key(common_keys, section, NULL) || find_key(m->keys, section, NULL);
+    return model_has(m, section, NULL);
 }
 
 static int known_key(const ch_model *m, const char *section, const char *key)
 {
-    return find_key(common_keys, section, key) || find_key(m->keys, section, key);
+    return model_has(m, section, key);
 }
 
 /* A model's name in a scene: unknown ones list what there is. */

@@ -1,6 +1,8 @@
-/* Private: how an effect plugs into the rigid-body model. Each effect contributes its term of
- * H*, of eta = dH* /dy and of X_s H*; a pure potential (no y dependence) also serves the
- * mechanical split. The model evaluates only the effects its parameters enable.
+/* Private: how an effect plugs into the rigid-body model. An effect is one file
+ * (effect_NAME.c) holding everything about it: its scene section and keys, how it reads and
+ * checks them, when the parameters enable it, its constants, its term of H*, of
+ * eta = dH* /dy and of X_s H* (a pure potential also serves the mechanical split), and what it
+ * does to each invariant. Adding an effect: that file and one line of CH_RB_EFFECT_LIST.
  *
  * A gauge effect adds df/dt to L* (seed 2.2): it supplies X_s f, X_s X_m f, X_0 f and
  * X_s X_0 f, and the model evaluates every other term at Y = y - X f and then forms
@@ -8,7 +10,20 @@
 #ifndef CH_RB_EFFECT_H
 #define CH_RB_EFFECT_H
 
+#include <math.h>
+#include <stddef.h>
+
+#include "chetayev/model.h"
 #include "chetayev/rigid_body.h"
+#include "chetayev/scene.h"
+
+/* The effects in evaluation order (the sums of H* follow it, so it fixes the bits): the gauge
+ * first, every other term being evaluated at Y = y - X f. */
+#define CH_RB_EFFECT_LIST(X)                                                                   \
+    X(gauge)                                                                                   \
+    X(gravity)                                                                                 \
+    X(rotating_frame)                                                                          \
+    X(accelerating_frame)
 
 /* Values computed once per evaluation and shared by every effect. */
 typedef struct ch_rb_eval {
@@ -30,6 +45,15 @@ typedef struct ch_rb_gauge {
 struct ch_rb_effect {
     const char *name;
     const char *term; /* the term it adds to H*, as printed by `chetayev check` */
+    /* Reads its keys from a scene into sc and checks which of them go together (errors at
+     * file:line: [section] key); NULL when it has nothing to read. */
+    ch_status (*read)(const ch_scene_text *scene, ch_scene *sc, ch_error *err);
+    /* Whether the parameters put the effect in the model. */
+    int (*enabled)(const ch_rigid_body_params *p, const ch_rb_frames *f);
+    /* Checks its parameters (errors name SECTION.KEY in err->field); NULL: nothing to check. */
+    ch_status (*check)(const ch_rigid_body_params *p, const ch_rb_frames *f, ch_error *err);
+    /* Sets its constants in rb (rb->params and rb->frames are set); NULL: none. */
+    void (*setup)(ch_rigid_body *rb);
     /* Adds V(t, x) to *V and X_s V to XV; NULL when the effect's term depends on y. */
     void (*potential)(const ch_rigid_body *rb, double t, const double *x, const ch_rb_eval *ev,
                       double *V, double *XV);
@@ -39,25 +63,84 @@ struct ch_rb_effect {
     /* Adds the derivatives of its gauge function f(t, x) to g; NULL for other effects. */
     void (*gauge)(const ch_rigid_body *rb, double t, const double *x, const ch_rb_eval *ev,
                   ch_rb_gauge *g);
+    /* What it does to invariant i (CH_RB_ENERGY, CH_RB_AREA, ...): CH_RB_NOT_KEPT with the
+     * reason in why when it breaks it; otherwise CH_RB_KEPT, with a note to add to the reason
+     * (or "") in why. NULL: it keeps every invariant and has nothing to add. */
+    ch_rb_keeping (*keeps)(const ch_rigid_body *rb, int i, char *why, size_t len);
 };
 
-/* Uniform gravity: V = M g r_c . gamma, X_s V = (M g r_c x gamma)_s (seed 1.5-1.7). */
-extern const ch_rb_effect ch_rb_effect_gravity;
-
-/* Rotating frame: the term -y . omega_b of H*, omega_b = lambda^-1 omega(t) lambda (from
- * Lambda = T_r + omega . G_r + U*, seed 2.10, with the centrifugal term of U*). */
-extern const ch_rb_effect ch_rb_effect_rotating_frame;
-
-/* Accelerating frame: V = M r_c . w0_b(t), the term -M r_c . w0 of U* (seed 2.10). */
-extern const ch_rb_effect ch_rb_effect_accelerating_frame;
-
-/* The gauge f = M r_c . v0(t) of the accelerating frame (seed 2.9). */
-extern const ch_rb_effect ch_rb_effect_gauge;
+#define CH_RB_EFFECT_DECLARE(name)                                                             \
+    extern const ch_rb_effect ch_rb_effect_##name;                                             \
+    extern const ch_model_key ch_rb_effect_##name##_keys[];
+CH_RB_EFFECT_LIST(CH_RB_EFFECT_DECLARE)
+#undef CH_RB_EFFECT_DECLARE
 
 /* H*, eta and X_s H* summed over the model's effects list (the general path, for tests of
  * the written-out heavy-top Hamiltonian the model installs when gravity is its only effect);
  * ctx is the ch_rigid_body. */
 int ch_rb_hamiltonian_by_effects(void *ctx, double t, const double *x, const double *y,
                                  double *H, double *eta, double *XH);
+
+/* H*, eta and X_s H* from every active effect; calls (one counter per effect) may be NULL. */
+void ch_rb_evaluate(const ch_rigid_body *rb, unsigned long *calls, double t, const double *x,
+                    const double *y, double *H, double *eta, double *XH);
+
+/* The mechanical split's V and X_s V: the potential effects only (rigid_body.c). */
+int ch_rb_potential(void *ctx, double t, const double *x, double *V, double *XV);
+
+/* The accelerating frame's w0(t) and v0(t) = v0(0) + int_0^t w0, inertial axes (used by the
+ * gauge as well). */
+void ch_rb_frame_acceleration(const ch_rigid_body *rb, double t, double w0[3]);
+void ch_rb_frame_velocity(const ch_rigid_body *rb, double t, double v0[3]);
+
+/* The rotating frame's splitting piece: the exact flow of -y . omega_b alone. */
+int ch_rb_piece_frame(void *ctx, const ch_piece *piece, double t, double h, double *x,
+                      double *y);
+
+/* The pieces with exact flows of H* = T + V (+ terms with pieces of their own): rb_pieces.c. */
+void ch_rb_attach_pieces(ch_rigid_body *rb);
+
+/* Writes a formatted reason (why may be NULL). */
+void ch_rb_say(char *why, size_t len, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+static inline double ch_rb_dot3(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/* out += a x b */
+static inline void ch_rb_add_cross(const double a[3], const double b[3], double out[3])
+{
+    out[0] += a[1] * b[2] - a[2] * b[1];
+    out[1] += a[2] * b[0] - a[0] * b[2];
+    out[2] += a[0] * b[1] - a[1] * b[0];
+}
+
+static inline double ch_rb_norm3(const double a[3]) { return sqrt(ch_rb_dot3(a, a)); }
+
+/* a and b along one line (a zero vector counts as along every line): |a x b| <= 1e-12 |a||b|,
+ * the rounding of inputs written to about 15 digits. */
+static inline int ch_rb_parallel(const double a[3], const double b[3])
+{
+    double c[3] = {0.0, 0.0, 0.0};
+    ch_rb_add_cross(a, b, c);
+    return ch_rb_norm3(c) <= 1e-12 * ch_rb_norm3(a) * ch_rb_norm3(b);
+}
+
+static inline int ch_rb_finite3(const double v[3])
+{
+    return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
+}
+
+/* The rotating frame's fixed axis: omega, or the angular acceleration for a spin-up. */
+static inline const double *ch_rb_frame_axis(const ch_rigid_body *rb)
+{
+    const ch_rb_rotating_frame *rf = &rb->frames.rotating;
+    return ch_rb_norm3(rf->omega) > 0.0 ? rf->omega : rf->angular_acceleration;
+}
 
 #endif

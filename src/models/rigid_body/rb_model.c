@@ -192,4 +192,5 @@ const ch_model ch_model_rigid_body = {
     rb_reference,
     rb_hand_rhs,
     rb_build_default,
-    sizeof(rb_data)};
+    sizeof(rb_data),
+    ch_rb_effect_key_tables};

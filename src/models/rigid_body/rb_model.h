@@ -8,6 +8,9 @@
 /* The rigid body's scene keys (docs/scenes.md), ended by {NULL}. */
 extern const ch_model_key ch_rb_scene_keys[];
 
+/* The effects' key tables (their files own them), ended by NULL. */
+extern const ch_model_key *const ch_rb_effect_key_tables[];
+
 /* Reads a rigid-body scene whose keys are known to be the model's: numbers, the rules between
  * keys, the library's value checks (located at their keys), the quaternion normalised. */
 ch_status ch_rb_scene_read(const ch_scene_text *scene, ch_scene *out, ch_error *err);

@@ -11,26 +11,27 @@
 #include "chetayev/scene.h"
 #include "internal.h"
 #include "models.h"
+#include "rb_effect.h"
 #include "rb_model.h"
 #include "scene_text.h"
 
+/* The body's own keys and the start; each effect's keys are in its file. */
 const ch_model_key ch_rb_scene_keys[] = {
     {"body", "inertia", "principal moments A B C about the fixed point (required)"},
     {"body", "mass", "M >= 0; default 1"},
     {"body", "center_of_mass", "r_c = x0 y0 z0 in body axes; default 0 0 0"},
     {"body", "allow_nonphysical_inertia", "true: skip A + B >= C (and cyclic); default false"},
-    {"gravity", "g", "the section enables gravity along -zeta; g default 9.81"},
-    {"rotating_frame", "omega", "the frame's angular velocity at t = 0 (required)"},
-    {"rotating_frame", "angular_acceleration", "along omega; default 0 0 0"},
-    {"accelerating_frame", "acceleration", "constant part of w0 (inertial axes)"},
-    {"accelerating_frame", "amplitude", "harmonic part a cos(Omega t) of w0"},
-    {"accelerating_frame", "frequency", "Omega > 0 with amplitude"},
-    {"accelerating_frame", "axis", "direction of the harmonic part; default 0 0 1"},
-    {"accelerating_frame", "gauge", "true: add df/dt, f = M r_c . v0, to L*; default false"},
-    {"accelerating_frame", "velocity", "v0(0) with gauge = true; default 0 0 0"},
     {"initial", "quaternion", "attitude lambda0 (normalised on load); default 1 0 0 0"},
     {"initial", "angular_velocity", "body rates relative to the frame; default 0 0 0"},
     {NULL, NULL, NULL}};
+
+#define CH_RB_EFFECT_KEYS(name) ch_rb_effect_##name##_keys,
+const ch_model_key *const ch_rb_effect_key_tables[] = {CH_RB_EFFECT_LIST(CH_RB_EFFECT_KEYS) NULL};
+#undef CH_RB_EFFECT_KEYS
+
+#define CH_RB_EFFECT_POINTER(name) &ch_rb_effect_##name,
+static const ch_rb_effect *const effects[] = {CH_RB_EFFECT_LIST(CH_RB_EFFECT_POINTER)};
+#undef CH_RB_EFFECT_POINTER
 
 void ch_scene_default(ch_scene *sc)
 {
@@ -66,34 +67,6 @@ static void scene_file_defaults(ch_scene *sc)
     sc->normalisation = 1.0;
 }
 
-/* Which keys go together in the frame sections, each reported at the line of the key. */
-static ch_status check_frame_keys(const ch_scene_text *t, const ch_rb_frames *f, ch_error *err)
-{
-    static const char *const rot = "rotating_frame", *const acc = "accelerating_frame";
-    if (f->rotating.enabled && !ch_scene_text_has(t, rot, "omega"))
-        return ch_scene_text_fail(t, err, CH_EPARSE, rot, "", "missing key 'omega'");
-    if (!f->accelerating.enabled)
-        return CH_OK;
-    const int amplitude = ch_scene_text_has(t, acc, "amplitude");
-    if (!amplitude && !ch_scene_text_has(t, acc, "acceleration"))
-        return ch_scene_text_fail(t, err, CH_EPARSE, acc, "",
-                                  "needs 'acceleration' (constant w0) or 'amplitude' and "
-                                  "'frequency' (harmonic w0)");
-    if (amplitude && !ch_scene_text_has(t, acc, "frequency"))
-        return ch_scene_text_fail(t, err, CH_EPARSE, acc, "amplitude",
-                                  "needs 'frequency' as well");
-    if (!amplitude && ch_scene_text_has(t, acc, "frequency"))
-        return ch_scene_text_fail(t, err, CH_EPARSE, acc, "frequency",
-                                  "is only used with 'amplitude'");
-    if (!amplitude && ch_scene_text_has(t, acc, "axis"))
-        return ch_scene_text_fail(t, err, CH_EPARSE, acc, "axis",
-                                  "is only used with 'amplitude'");
-    if (!f->accelerating.gauge && ch_scene_text_has(t, acc, "velocity"))
-        return ch_scene_text_fail(t, err, CH_EPARSE, acc, "velocity",
-                                  "is only used with gauge = true");
-    return CH_OK;
-}
-
 /* The attitude as written, normalised: far from unit size q is first divided by its largest
  * component, so that |q|^2 neither overflows (components of 1e300) nor underflows (1e-200). */
 static ch_status normalise_quaternion(const ch_scene_text *t, ch_scene *sc, ch_error *err)
@@ -123,52 +96,28 @@ ch_status ch_rb_scene_read(const ch_scene_text *t, ch_scene *out, ch_error *err)
     ch_scene sc;
     scene_file_defaults(&sc);
     ch_rigid_body_params *b = &sc.body;
-    ch_rb_rotating_frame *r = &sc.frames.rotating;
-    ch_rb_accelerating_frame *a = &sc.frames.accelerating;
-    const struct {
-        const char *section, *key;
-        int count;
-        double *dst;
-    } numbers[] = {{"body", "inertia", 3, b->inertia},
-                   {"body", "mass", 1, &b->mass},
-                   {"body", "center_of_mass", 3, b->center_of_mass},
-                   {"gravity", "g", 1, &b->g},
-                   {"rotating_frame", "omega", 3, r->omega},
-                   {"rotating_frame", "angular_acceleration", 3, r->angular_acceleration},
-                   {"accelerating_frame", "acceleration", 3, a->acceleration},
-                   {"accelerating_frame", "amplitude", 1, &a->amplitude},
-                   {"accelerating_frame", "frequency", 1, &a->frequency},
-                   {"accelerating_frame", "axis", 3, a->axis},
-                   {"accelerating_frame", "velocity", 3, a->velocity},
-                   {"initial", "quaternion", 4, sc.quaternion},
-                   {"initial", "angular_velocity", 3, sc.angular_velocity}};
-    ch_status st = CH_OK;
-    /* in file order, so that the first bad line is the one reported */
-    const int n = ch_scene_text_count(t);
-    for (int e = 0; e < n && !st; e++) {
-        const char *section, *key;
-        int line;
-        ch_scene_text_entry(t, e, &section, &key, &line);
-        for (size_t i = 0; i < sizeof numbers / sizeof numbers[0] && !st; i++)
-            if (!strcmp(section, numbers[i].section) && !strcmp(key, numbers[i].key))
-                st = ch_scene_text_numbers(t, section, key, numbers[i].count, numbers[i].dst,
-                                           err);
-        if (!st && !strcmp(section, "body") && !strcmp(key, "allow_nonphysical_inertia"))
-            st = ch_scene_text_bool(t, section, key, &b->allow_nonphysical_inertia, err);
-        if (!st && !strcmp(section, "accelerating_frame") && !strcmp(key, "gauge"))
-            st = ch_scene_text_bool(t, section, key, &a->gauge, err);
-    }
+    ch_status st = ch_scene_text_numbers(t, "body", "inertia", 3, b->inertia, err);
+    if (!st)
+        st = ch_scene_text_numbers(t, "body", "mass", 1, &b->mass, err);
+    if (!st)
+        st = ch_scene_text_numbers(t, "body", "center_of_mass", 3, b->center_of_mass, err);
+    if (!st)
+        st = ch_scene_text_bool(t, "body", "allow_nonphysical_inertia",
+                                &b->allow_nonphysical_inertia, err);
+    if (!st && !ch_scene_text_has(t, "body", "inertia"))
+        st = ch_scene_text_fail(t, err, CH_EPARSE, "body", "", "missing key 'inertia'");
+    /* each effect reads its own keys and checks which of them go together */
+    for (size_t e = 0; e < sizeof effects / sizeof effects[0] && !st; e++)
+        if (effects[e]->read)
+            st = effects[e]->read(t, &sc, err);
+    if (!st)
+        st = ch_scene_text_numbers(t, "initial", "quaternion", 4, sc.quaternion, err);
+    if (!st)
+        st = ch_scene_text_numbers(t, "initial", "angular_velocity", 3, sc.angular_velocity, err);
     ch_run_settings run;
     if (!st)
         st = ch_scene_text_run_settings(t, &run, err);
     if (st)
-        return st;
-    if (!ch_scene_text_has(t, "body", "inertia"))
-        return ch_scene_text_fail(t, err, CH_EPARSE, "body", "", "missing key 'inertia'");
-    b->gravity = ch_scene_text_has(t, "gravity", NULL);
-    r->enabled = ch_scene_text_has(t, "rotating_frame", NULL);
-    a->enabled = ch_scene_text_has(t, "accelerating_frame", NULL);
-    if ((st = check_frame_keys(t, &sc.frames, err)))
         return st;
     /* the library's checks of the values, each naming its key */
     ch_rigid_body *rb = ch_alloc(sizeof *rb);
