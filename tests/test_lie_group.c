@@ -11,6 +11,7 @@
 #include "testutil.h"
 
 #include "chetayev/algebra.h"
+#include "internal.h"
 #include "lie_group.h"
 #include "registry.h"
 
@@ -286,15 +287,15 @@ static void so3_dexp(const double s[3], const double w[3], double out[3])
 static void test_so3_dexpinv_closed_form(void **state)
 {
     (void)state;
-    assert_true(ch_is_so3(3, eps3));
+    assert_true(ch_structure_is_so3(3, eps3));
     ch_rigid_body rb;
     double x[4], y[3];
     ch_test_heavy_top(&rb, x, y);
-    assert_true(ch_is_so3(3, rb.system.structure_constants));
+    assert_true(ch_structure_is_so3(3, rb.system.structure_constants));
     double neg[27];
     for (int i = 0; i < 27; i++)
         neg[i] = -eps3[i];
-    assert_false(ch_is_so3(3, neg));
+    assert_false(ch_structure_is_so3(3, neg));
 
     ch_test_seed(7);
     double worst_small = 0.0, worst_inverse = 0.0;

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "chetayev/algebra.h"
+#include "internal.h"
 #include "chetayev/system.h"
 
 void ch_bracket(int k, const double *c, const double *a, const double *b, double *out)
@@ -76,42 +77,83 @@ void ch_dexpinv(int k, const double *c, const double *sigma, const double *v, in
     }
 }
 
-int ch_lu_solve(int d, double *A, double *b)
+int ch_structure_is_so3(int k, const double *c)
+{
+    if (k != 3 || !c)
+        return 0;
+    for (int r = 0; r < 3; r++)
+        for (int s = 0; s < 3; s++)
+            for (int m = 0; m < 3; m++) {
+                /* epsilon_rsm: +1 on cyclic (0 1 2), -1 on anti-cyclic, 0 on repeats */
+                double e = (r == s || s == m || m == r) ? 0.0
+                           : ((s - r + 3) % 3 == 1)     ? 1.0
+                                                        : -1.0;
+                if (c[(r * 3 + s) * 3 + m] != e)
+                    return 0;
+            }
+    return 1;
+}
+
+int ch_lu_factor(int d, double *A, int *piv)
 {
     for (int col = 0; col < d; col++) {
-        int piv = col;
+        int p = col;
         double best = fabs(A[col * d + col]);
         for (int r = col + 1; r < d; r++)
             if (fabs(A[r * d + col]) > best) {
                 best = fabs(A[r * d + col]);
-                piv = r;
+                p = r;
             }
         if (!(best > 0.0) || !isfinite(best))
             return -1;
-        if (piv != col) {
+        piv[col] = p;
+        if (p != col)
             for (int j = 0; j < d; j++) {
                 double tmp = A[col * d + j];
-                A[col * d + j] = A[piv * d + j];
-                A[piv * d + j] = tmp;
+                A[col * d + j] = A[p * d + j];
+                A[p * d + j] = tmp;
             }
-            double tmp = b[col];
-            b[col] = b[piv];
-            b[piv] = tmp;
-        }
         for (int r = col + 1; r < d; r++) {
             double f = A[r * d + col] / A[col * d + col];
             A[r * d + col] = f;
             for (int j = col + 1; j < d; j++)
                 A[r * d + j] -= f * A[col * d + j];
-            b[r] -= f * b[col];
         }
     }
+    return 0;
+}
+
+/* The interchanges all come first: ch_lu_factor swaps whole rows, multipliers included, so
+ * the multipliers of column c sit at their rows' final places (LAPACK's getrs order).
+ * Interleaving each swap with its column's elimination would pair them with rows not yet
+ * swapped: wrong as soon as a later column pivots. */
+void ch_lu_apply(int d, const double *LU, const int *piv, double *b)
+{
+    for (int col = 0; col < d; col++)
+        if (piv[col] != col) {
+            double tmp = b[col];
+            b[col] = b[piv[col]];
+            b[piv[col]] = tmp;
+        }
+    for (int col = 0; col < d; col++)
+        for (int r = col + 1; r < d; r++)
+            b[r] -= LU[r * d + col] * b[col];
     for (int r = d - 1; r >= 0; r--) {
         double v = b[r];
         for (int j = r + 1; j < d; j++)
-            v -= A[r * d + j] * b[j];
-        b[r] = v / A[r * d + r];
+            v -= LU[r * d + j] * b[j];
+        b[r] = v / LU[r * d + r];
     }
+}
+
+/* Factor then apply: each entry of b meets the same subtractions in the same order as when
+ * eliminated alongside A, so the bits of the former one-pass solve. */
+int ch_lu_solve(int d, double *A, double *b)
+{
+    int piv[CH_MAX_N * 4];
+    if (d < 1 || d > (int)(sizeof piv / sizeof piv[0]) || ch_lu_factor(d, A, piv))
+        return -1;
+    ch_lu_apply(d, A, piv, b);
     return 0;
 }
 

@@ -81,6 +81,16 @@ ch_status ch_rhs_eval(const ch_system *sys, const ch_sparse_structure *sparse, d
 ch_status ch_sparse_structure_build(ch_sparse_structure *sp, int k, const double *c);
 void ch_sparse_structure_free(ch_sparse_structure *sp);
 
+/* The one so(3) detector: k = 3 and the constant table is exactly c_rs^m = epsilon_rsm (the
+ * rigid body's), the case with closed forms (cross products, Rodrigues' exponential). */
+int ch_structure_is_so3(int k, const double *c);
+
+/* The one LU: factorisation with partial pivoting of the d x d row-major A in place (piv: d
+ * ints), -1 when singular to working precision; then solves LU x = P b in place, for as many
+ * right-hand sides as needed. ch_lu_solve (algebra.h) is the two at once. */
+int ch_lu_factor(int d, double *A, int *piv);
+void ch_lu_apply(int d, const double *LU, const int *piv, double *b);
+
 /* True when every entry is finite. */
 int ch_all_finite(int n, const double *v);
 

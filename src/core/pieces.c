@@ -12,22 +12,6 @@
 #include "chetayev/pieces.h"
 #include "internal.h"
 
-/* so(3) with c_rs^m = epsilon_rsm: the axis flows then have a closed form. */
-static int is_so3(int k, const double *c)
-{
-    if (k != 3)
-        return 0;
-    for (int r = 0; r < 3; r++)
-        for (int s = 0; s < 3; s++)
-            for (int m = 0; m < 3; m++) {
-                double e = 0.0;
-                if (r != s && s != m && r != m)
-                    e = ((s - r + 3) % 3 == 1) ? 1.0 : -1.0;
-                if (c[(r * 3 + s) * 3 + m] != e)
-                    return 0;
-            }
-    return 1;
-}
 
 static ch_status axis_supported(const ch_system *sys, int s)
 {
@@ -47,7 +31,7 @@ ch_status ch_piece_axis_flow(const ch_system *sys, int s, double h, double *x, d
     const double *c = sys->structure_constants;
     const double omega = sys->mechanical->inverse_inertia[s * k + s] * y[s];
     const double angle = h * omega;
-    if (is_so3(k, c)) {
+    if (ch_structure_is_so3(k, c)) { /* the axis flows then have a closed form */
         /* dy_j = omega eps_sjm y_m: (u, v) = (y_{s+1}, y_{s+2}) turns by -angle. */
         const int a = (s + 1) % 3, b = (s + 2) % 3;
         const double co = cos(angle), si = sin(angle);

@@ -90,17 +90,7 @@ ch_status ch_sparse_structure_build(ch_sparse_structure *sp, int k, const double
                 }
             }
     sp->count = count;
-    sp->so3 = k == 3 && count == 6;
-    for (int r = 0; r < 3 && sp->so3; r++)
-        for (int s = 0; s < 3; s++)
-            for (int m = 0; m < 3; m++) {
-                /* epsilon_rsm: +1 on cyclic (r, s, m), -1 on anticyclic, 0 otherwise */
-                double e = (s - r + 3) % 3 == 1 ? 1.0 : -1.0;
-                if (r == s || s == m || r == m)
-                    e = 0.0;
-                if (c[(r * 3 + s) * 3 + m] != e)
-                    sp->so3 = 0;
-            }
+    sp->so3 = ch_structure_is_so3(k, c);
     return CH_OK;
 }
 

@@ -77,56 +77,6 @@ static ch_status gauss_create(ch_stepper *st)
     return ok ? CH_OK : CH_ENOMEM;
 }
 
-/* LU factorisation with partial pivoting, kept for many right-hand sides (the core's
- * ch_lu_solve factors and solves once). Returns -1 when singular to working precision. */
-static int lu_factor(int d, double *A, int *piv)
-{
-    for (int col = 0; col < d; col++) {
-        int p = col;
-        double best = fabs(A[col * d + col]);
-        for (int r = col + 1; r < d; r++)
-            if (fabs(A[r * d + col]) > best) {
-                best = fabs(A[r * d + col]);
-                p = r;
-            }
-        if (!(best > 0.0) || !isfinite(best))
-            return -1;
-        piv[col] = p;
-        if (p != col)
-            for (int j = 0; j < d; j++) {
-                double tmp = A[col * d + j];
-                A[col * d + j] = A[p * d + j];
-                A[p * d + j] = tmp;
-            }
-        for (int r = col + 1; r < d; r++) {
-            double f = A[r * d + col] / A[col * d + col];
-            A[r * d + col] = f;
-            for (int j = col + 1; j < d; j++)
-                A[r * d + j] -= f * A[col * d + j];
-        }
-    }
-    return 0;
-}
-
-static void lu_apply(int d, const double *LU, const int *piv, double *b)
-{
-    for (int col = 0; col < d; col++) {
-        if (piv[col] != col) {
-            double tmp = b[col];
-            b[col] = b[piv[col]];
-            b[piv[col]] = tmp;
-        }
-        for (int r = col + 1; r < d; r++)
-            b[r] -= LU[r * d + col] * b[col];
-    }
-    for (int r = d - 1; r >= 0; r--) {
-        double v = b[r];
-        for (int j = r + 1; j < d; j++)
-            v -= LU[r * d + j] * b[j];
-        b[r] = v / LU[r * d + r];
-    }
-}
-
 /* f(t, z) for the stacked state z = (x, y) into out = (dx, dy). */
 static ch_status rhs(ch_stepper *st, double t, const double *z, double *out)
 {
@@ -186,7 +136,7 @@ static ch_status gauss_step(ch_stepper *st, double t, double h, const double *x,
                 for (int q = 0; q < N; q++)
                     g->M[(i * N + p) * sN + j * N + q] =
                         (i == j && p == q ? 1.0 : 0.0) - h * tab->a[i * s + j] * g->Jf[p * N + q];
-    if (lu_factor(sN, g->M, g->piv))
+    if (ch_lu_factor(sN, g->M, g->piv))
         return ch_stepper_fail(st, CH_ENOCONV,
                                "%s: singular Newton matrix I - h A (x) J at t = %.17g, h = %g",
                                name, t, h);
@@ -213,7 +163,7 @@ static ch_status gauss_step(ch_stepper *st, double t, double h, const double *x,
                 g->dZ[i * N + p] = -g->G[i * N + p];
             }
         rn = max_norm(sN, g->G);
-        lu_apply(sN, g->M, g->piv, g->dZ);
+        ch_lu_apply(sN, g->M, g->piv, g->dZ);
         for (int i = 0; i < sN; i++)
             g->Z[i] += g->dZ[i];
         st->counters.solver_iterations++;

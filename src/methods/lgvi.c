@@ -294,18 +294,6 @@ static void so3_ad_t(lgvi_state *lg, const double *sg, const double *b, double *
 
 static const lgvi_algebra so3_algebra = {so3_dexp_t, so3_ad_t};
 
-/* True when c is exactly so(3): k = 3 and c_rs^m = epsilon_rsm. */
-static int is_so3(int k, const double *c)
-{
-    if (k != 3)
-        return 0;
-    for (int r = 0; r < 3; r++)
-        for (int s = 0; s < 3; s++)
-            for (int m = 0; m < 3; m++)
-                if (c[(r * 3 + s) * 3 + m] != (double)((r - s) * (s - m) * (m - r)) / 2.0)
-                    return 0;
-    return 1;
-}
 
 /* ---- the stepper ------------------------------------------------------------------------ */
 
@@ -352,7 +340,7 @@ static ch_status lgvi_create(ch_stepper *st)
     lg->k = sys->k;
     lg->c = sys->structure_constants;
     lg->sparse = &st->sparse;
-    lg->algebra = variant->closed_form && is_so3(sys->k, sys->structure_constants)
+    lg->algebra = variant->closed_form && ch_structure_is_so3(sys->k, sys->structure_constants)
                       ? &so3_algebra
                       : &generic_algebra;
     double **vecs[] = {&lg->b, &lg->sigma, &lg->pred, &lg->corr, &lg->g, &lg->res,

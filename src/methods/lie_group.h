@@ -58,9 +58,6 @@ void ch_cf_abelian_tableau(const ch_cf_scheme *cf, double *a, double *b);
  * out must not alias sigma or v. */
 void ch_so3_dexpinv(const double sigma[3], const double v[3], double out[3]);
 
-/* Non-zero when the constant structure table is so(3): k = 3 and c_rs^m = epsilon_rsm. */
-int ch_is_so3(int k, const double *c);
-
 /* Rejects what the group action cannot represent (a time operator X_0 with F_i0 terms) with
  * CH_EUNSUPPORTED and a message naming it; CH_OK otherwise. For the methods' create. */
 ch_status ch_lie_check_system(ch_stepper *st);

@@ -17,22 +17,6 @@
 
 /* ---- shared with commutator_free.c ----------------------------------------------------- */
 
-int ch_is_so3(int k, const double *c)
-{
-    if (k != 3 || !c)
-        return 0;
-    for (int r = 0; r < 3; r++)
-        for (int s = 0; s < 3; s++)
-            for (int m = 0; m < 3; m++) {
-                /* epsilon_rsm: +1 on cyclic (0 1 2), -1 on anti-cyclic, 0 on repeats */
-                double e = (r == s || s == m || m == r) ? 0.0
-                           : ((s - r + 3) % 3 == 1)     ? 1.0
-                                                        : -1.0;
-                if (c[(r * 3 + s) * 3 + m] != e)
-                    return 0;
-            }
-    return 1;
-}
 
 void ch_so3_dexpinv(const double sg[3], const double v[3], double out[3])
 {
@@ -150,7 +134,7 @@ static ch_status rkmk_create(ch_stepper *st)
     w->dx = ch_calloc(n, sizeof(double));
     if (!w->K || !w->L || !w->sigma || !w->msig || !w->eta || !w->xs || !w->ys || !w->dx)
         return CH_ENOMEM;
-    w->so3 = sc->so3_closed_form && ch_is_so3(st->sys->k, st->sys->structure_constants);
+    w->so3 = sc->so3_closed_form && ch_structure_is_so3(st->sys->k, st->sys->structure_constants);
     return CH_OK;
 }
 
