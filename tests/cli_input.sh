@@ -71,5 +71,24 @@ check "unknown section named" grep -q "magnet" "$tmp/j.err"
 check "bad override value refused" test $? -ne 0
 check "bad override value names its key" grep -q "\[body\] mass" "$tmp/k.err"
 
+# a second model through the same program: run, check and models know it only by its descriptor
+pend=$src/scenes/spherical_pendulum.ini
+"$prog" run "$pend" --duration 1 >"$tmp/p.csv" 2>"$tmp/p.err"
+check "pendulum runs" test $? -eq 0
+check "pendulum header from its model" test "$(head -1 "$tmp/p.csv")" = \
+    "t,x1,x2,x3,L1,L2,L3,energy,vertical_momentum,norm_error"
+check "pendulum rows: 0 .. 1 every 10 steps of 0.005" test "$(wc -l <"$tmp/p.csv")" -eq 22
+check "pendulum run quiet" test ! -s "$tmp/p.err"
+"$prog" check "$pend" >"$tmp/pc.txt" 2>&1
+check "pendulum check exits 0" test $? -eq 0
+check "pendulum check names the model" grep -q "^model: spherical_pendulum" "$tmp/pc.txt"
+check "pendulum check: vertical momentum kept" grep -q "vertical_momentum .* kept" "$tmp/pc.txt"
+"$prog" run "$pend" --set pendulum.inertia=1 >/dev/null 2>"$tmp/pk.err"
+check "pendulum: a rigid-body key is unknown" grep -q "no key 'inertia'" "$tmp/pk.err"
+"$prog" models >"$tmp/m.txt"
+check "models lists both" test "$(grep -c -E '^(rigid_body|spherical_pendulum) ' "$tmp/m.txt")" -eq 2
+"$prog" models spherical_pendulum | grep -q "\[pendulum\] length"
+check "models NAME lists its keys" test $? -eq 0
+
 echo "cli_input: $pass passed, $fail failed"
 test $fail -eq 0

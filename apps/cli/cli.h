@@ -14,11 +14,15 @@ int ch_cli_parse_double(const char *flag, const char *s, double *out);
 /* `chetayev run [SCENE]` (run.c). */
 int ch_cli_run(int argc, char **argv);
 
+/* `chetayev models [NAME]` (models.c). */
+int ch_cli_models(int argc, char **argv);
+
 /* `chetayev check SCENE` (check.c). */
 int ch_cli_check(int argc, char **argv);
 
 /* Subcommands that live in other files (check, bench), added by their issues. */
 #include "bench.h" /* ch_bench_command (apps/bench/) */
-#define CH_CLI_EXTRA_COMMANDS {"check", ch_cli_check}, {"bench", ch_bench_command}, {NULL, NULL}
+#define CH_CLI_EXTRA_COMMANDS {"check", ch_cli_check}, {"bench", ch_bench_command},                \
+        {"models", ch_cli_models}, {NULL, NULL}
 
 #endif

@@ -21,6 +21,7 @@ static void usage(FILE *f)
             "      --set SECTION.KEY=VALUE (a scene key, repeatable)  --max-output MB (200)\n"
             "  methods [NAME]  list the methods (name, order, stages, properties), or one method\n"
             "                  in full: what it preserves, what it needs, its reference\n"
+            "  models [NAME]   list the models ([model] type = NAME), or one model's scene keys\n"
             "  check SCENE     build a scene's model, self-check it, list its effects and\n"
             "                  which invariants it keeps\n"
             "  bench [SCENE...] [--long] [--smoke] [--out DIR]\n"
