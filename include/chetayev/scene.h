@@ -3,6 +3,7 @@
 #ifndef CHETAYEV_SCENE_H
 #define CHETAYEV_SCENE_H
 
+#include "chetayev/model.h"
 #include "chetayev/rigid_body.h"
 
 #ifdef __cplusplus
@@ -37,6 +38,11 @@ ch_status ch_scene_parse(const char *text, const char *name, ch_scene *scene, ch
  * the initial quaternion and angular velocity (relative to the frame when a frame moves). */
 ch_status ch_scene_model(const ch_scene *scene, ch_rigid_body *rb, double x[4], double y[3],
                          ch_error *err);
+
+/* The rigid-body scene an instance of the rigid_body model was built from (for code that needs
+ * the body's own view: parameters, frames, the start as quaternion and rates); CH_EINVAL when
+ * the instance is another model. ch_scene_model of it rebuilds the same body and start. */
+ch_status ch_scene_from_model(const ch_model_instance *inst, ch_scene *scene, ch_error *err);
 
 #ifdef __cplusplus
 }

@@ -28,19 +28,37 @@ hard_body *hard_body_load(const char *name)
     const char *dir = getenv("CH_SOURCE_DIR");
     char path[1024];
     snprintf(path, sizeof path, "%s/scenes/hard/%s", dir ? dir : ".", name);
+    /* through the model descriptor, as the program reads a scene; the body's own view of it
+     * (its scene) for the cases that read rigid-body parameters */
+    ch_model_instance inst;
     ch_scene sc;
-    ch_error err = {0, ""};
-    ch_status st = ch_scene_load(path, &sc, &err);
+    ch_error err = {0, "", ""};
+    ch_status st = ch_model_load(path, NULL, 0, &inst, &err);
+    if (!st)
+        st = ch_scene_from_model(&inst, &sc, &err);
     if (st)
         print_error("%s\n", err.message);
     assert_int_equal(st, CH_OK);
-    return hard_body_from(&sc);
+    hard_body *b = hard_body_from(&sc);
+    /* the rebuilt body starts where the descriptor's instance does */
+    assert_memory_equal(b->x0, inst.x0, sizeof b->x0);
+    assert_memory_equal(b->y0, inst.y0, sizeof b->y0);
+    ch_model_instance_free(&inst);
+    return b;
 }
 
 hard_body *hard_body_default(void)
 {
+    ch_model_instance inst; /* the program's built-in default */
     ch_scene sc;
-    ch_scene_default(&sc);
+    ch_error err = {0, "", ""};
+    ch_status st = ch_model_default(NULL, &inst, &err);
+    if (!st)
+        st = ch_scene_from_model(&inst, &sc, &err);
+    if (st)
+        print_error("%s\n", err.message);
+    assert_int_equal(st, CH_OK);
+    ch_model_instance_free(&inst);
     return hard_body_from(&sc);
 }
 

@@ -179,6 +179,17 @@ static int rb_hand_rhs(const void *data, double t, const double *s, double *ds)
     return 0;
 }
 
+ch_status ch_scene_from_model(const ch_model_instance *inst, ch_scene *scene, ch_error *err)
+{
+    if (!inst || !scene)
+        return ch_error_set(err, CH_ENULL, "instance or scene is NULL");
+    if (inst->model != &ch_model_rigid_body || !inst->data)
+        return ch_error_set(err, CH_EINVAL, "the instance is a %s, not a rigid body",
+                            inst->model ? inst->model->name : "(none)");
+    *scene = ((const rb_data *)inst->data)->scene;
+    return CH_OK;
+}
+
 const ch_model ch_model_rigid_body = {
     "rigid_body",
     "a rigid body with a fixed point: gravity, rotating and accelerating frames, gauge",
