@@ -134,8 +134,13 @@ static int apply_flags(const run_options *o, ch_run_settings *run)
 static int feasible(const run_options *o, const ch_model_instance *inst)
 {
     const ch_run_settings *r = &inst->run;
-    const char *dur = !isnan(o->duration) ? "--duration" : "[integrator] duration";
-    const char *stp = !isnan(o->step) ? "--step" : "[integrator] step";
+    /* the value's origin: the flag, the scene's key, or the built-in default's */
+    const char *dur = !isnan(o->duration) ? "--duration"
+                      : o->scene          ? "[integrator] duration"
+                                          : "the default's duration";
+    const char *stp = !isnan(o->step) ? "--step"
+                      : o->scene      ? "[integrator] step"
+                                      : "the default's step";
     const double steps = ceil(r->duration / r->step);
     if (!(steps <= RUN_MAX_STEPS)) {
         fprintf(stderr,
