@@ -125,13 +125,14 @@ static void sp_describe(const void *data, ch_model_print_fn print, void *ctx)
     print(ctx, "  exp_action       yes (Rodrigues' rotation of x)");
     print(ctx, "  operator_action  yes (eta x x, in place of F eta)");
     print(ctx, "  mechanical split yes: H* = 1/2 y . y / (m l^2) + m g l x3");
-    snprintf(line, sizeof line, "  pieces           %d with exact flows (generic kick and axes)",
+    snprintf(line, sizeof line,
+             "  pieces           %d with exact flows (kick V, axes T1 T2 T3, kinetic T)",
              d->p.system.n_pieces);
     print(ctx, line);
 }
 
-/* dx = eta x x, dy = -(eta x y) - m g l x x e3 with eta = y / (m l^2): ch_system_rhs's
- * formula written out on s = (x, y). */
+/* dx = eta x x, dy = eta x y - m g l x x e3 with eta = y / (m l^2): ch_system_rhs's formula
+ * (c_rs^m = -epsilon_rsm gives + eta x y) written out on s = (x, y). */
 static int sp_hand_rhs(const void *data, double t, const double *s, double *ds)
 {
     (void)t;
@@ -142,9 +143,9 @@ static int sp_hand_rhs(const void *data, double t, const double *s, double *ds)
     ds[0] = e[1] * x[2] - e[2] * x[1];
     ds[1] = e[2] * x[0] - e[0] * x[2];
     ds[2] = e[0] * x[1] - e[1] * x[0];
-    ds[3] = -(e[1] * y[2] - e[2] * y[1]) - w * x[1];
-    ds[4] = -(e[2] * y[0] - e[0] * y[2]) + w * x[0];
-    ds[5] = -(e[0] * y[1] - e[1] * y[0]);
+    ds[3] = (e[1] * y[2] - e[2] * y[1]) - w * x[1];
+    ds[4] = (e[2] * y[0] - e[0] * y[2]) + w * x[0];
+    ds[5] = e[0] * y[1] - e[1] * y[0];
     return 0;
 }
 

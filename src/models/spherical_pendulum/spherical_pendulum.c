@@ -11,9 +11,14 @@
  * y = m l^2 eta is the angular momentum about the pivot and
  *     H* = |y|^2 / (2 m l^2) + m g l e3 . x,
  * X_s H* = m g l e3 . (e_s x x) = m g l (x x e3)_s, so the Chetayev equations (Rumyantsev
- * 1998, eq. 2.6) give dy/dt = -(eta x y) - m g l x x e3 = m g l e3 x x, the torque of
- * gravity. Invariants: H*, the vertical angular momentum y3 (gravity has no moment about e3)
- * and |x|^2 - 1. */
+ * 1998, eq. 2.6) give dy/dt = c_rs^m eta_r y_m - X_s H* = eta x y - m g l x x e3
+ * = m g l e3 x x (eta is along y), the torque of gravity. Invariants: H*, the vertical angular
+ * momentum y3 (gravity has no moment about e3) and |x|^2 - 1.
+ *
+ * Splitting pieces, each an exact flow: the kick V (y -= h X V), the axis pieces
+ * y_s^2 / (2 m l^2) (eta = (y_s / m l^2) e_s is constant and both x and y turn about e_s by
+ * h y_s / (m l^2)), and the whole kinetic energy (eta = y / (m l^2) is along y, so y stays and x
+ * turns about y by h |y| / (m l^2)). */
 #include <math.h>
 #include <string.h>
 
@@ -128,6 +133,44 @@ static int sp_invariants(void *ctx, double t, const double *x, const double *y, 
     return 0;
 }
 
+static int sp_piece_kick(void *ctx, const ch_piece *piece, double t, double h, double *x,
+                         double *y)
+{
+    (void)piece;
+    double V, XV[3];
+    sp_potential(ctx, t, x, &V, XV);
+    for (int s = 0; s < 3; s++)
+        y[s] -= h * XV[s];
+    return 0;
+}
+
+static int sp_piece_axis(void *ctx, const ch_piece *piece, double t, double h, double *x,
+                         double *y)
+{
+    (void)t;
+    const ch_spherical_pendulum *p = ctx;
+    const int a = piece->axis;
+    if (a < 0 || a > 2)
+        return 1;
+    double xi[3] = {0.0, 0.0, 0.0};
+    xi[a] = h * (p->inverse_moment * y[a]);
+    sp_exp_action(ctx, xi, x, x);
+    sp_exp_action(ctx, xi, y, y);
+    return 0;
+}
+
+static int sp_piece_kinetic(void *ctx, const ch_piece *piece, double t, double h, double *x,
+                            double *y)
+{
+    (void)piece;
+    (void)t;
+    const ch_spherical_pendulum *p = ctx;
+    const double xi[3] = {h * (p->inverse_moment * y[0]), h * (p->inverse_moment * y[1]),
+                          h * (p->inverse_moment * y[2])};
+    sp_exp_action(ctx, xi, x, x);
+    return 0;
+}
+
 ch_status ch_spherical_pendulum_init(ch_spherical_pendulum *p, double mass, double length,
                                      double g, ch_error *err)
 {
@@ -177,8 +220,15 @@ ch_status ch_spherical_pendulum_init(ch_spherical_pendulum *p, double mass, doub
     s->n_invariants = 3;
     s->invariant_names = invariant_names;
     s->invariants = sp_invariants;
-    /* the kick and the three axis rotations, generic over the structure and exp action */
-    return ch_piece_set_attach(&p->pieces, s, err);
+    static const char *const axis_name[3] = {"T1", "T2", "T3"};
+    p->pieces[0] = (ch_piece){"V", CH_PIECE_POTENTIAL, -1, sp_piece_kick};
+    for (int a = 0; a < 3; a++)
+        p->pieces[1 + a] =
+            (ch_piece){axis_name[a], CH_PIECE_KINETIC_AXIS, a, sp_piece_axis, p->moment};
+    p->pieces[4] = (ch_piece){"T", CH_PIECE_KINETIC, -1, sp_piece_kinetic};
+    s->pieces = p->pieces;
+    s->n_pieces = 5;
+    return CH_OK;
 }
 
 ch_status ch_spherical_pendulum_state(const ch_spherical_pendulum *p, const double direction[3],

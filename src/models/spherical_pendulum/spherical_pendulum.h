@@ -13,7 +13,7 @@ typedef struct ch_spherical_pendulum {
     double weight;         /* m g l */
     double inertia[9], inverse_inertia[9];
     ch_mechanical mechanical;
-    ch_piece_set pieces;
+    ch_piece pieces[5]; /* V, T1, T2, T3, T: exact flows */
     ch_system system;
 } ch_spherical_pendulum;
 
