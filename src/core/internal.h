@@ -19,6 +19,14 @@ ch_status ch_error_set(ch_error *err, ch_status status, const char *fmt, ...)
 #endif
     ;
 
+/* As ch_error_set, naming the input at fault in err->field ("section.key"). */
+ch_status ch_error_set_at(ch_error *err, ch_status status, const char *field, const char *fmt,
+                          ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+
 /* Non-zero structure coefficients of a constant table, for cheap evaluation. */
 typedef struct ch_sparse_structure {
     int count;
@@ -88,6 +96,16 @@ enum {
 ch_status ch_system_check_kinds(const ch_system *sys, double t, const double *x,
                                 const double *y, unsigned kinds, int trials, int flow_steps,
                                 ch_check_report *report, ch_error *err);
+
+/* The one so(3) detector: k = 3 and the constant table is exactly c_rs^m = epsilon_rsm (the
+ * rigid body's), the case with closed forms (cross products, Rodrigues' exponential). */
+int ch_structure_is_so3(int k, const double *c);
+
+/* The one LU: factorisation with partial pivoting of the d x d row-major A in place (piv: d
+ * ints), -1 when singular to working precision; then solves LU x = P b in place, for as many
+ * right-hand sides as needed. ch_lu_solve (algebra.h) is the two at once. */
+int ch_lu_factor(int d, double *A, int *piv);
+void ch_lu_apply(int d, const double *LU, const int *piv, double *b);
 
 /* True when every entry is finite. */
 int ch_all_finite(int n, const double *v);
