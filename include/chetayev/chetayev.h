@@ -13,5 +13,7 @@
 #include "chetayev/system.h"
 #include "chetayev/elliptic.h"
 #include "chetayev/pieces.h"
+#include "chetayev/events.h"
+#include "chetayev/ensemble.h"
 
 #endif
