@@ -9,17 +9,39 @@
 #include "internal.h"
 #include "megno.h"
 
-static double distance(const ch_megno_state *ms, const double *x, const double *y)
+/* The offset shadow - main into dir (n + k values) and its length. With a projection, both
+ * states are projected first: a method that drifts off the constraints (rk4 off |lambda| = 1)
+ * moves the main and the shadow alike, and that common drift is not a tangent direction. */
+static ch_status offset(const ch_megno_state *ms, const double *x, const double *y, double *dir,
+                        double *len, ch_error *err)
 {
+    const int n = ms->sys->n, k = ms->sys->k;
+    double xm[CH_MAX_N], xs[CH_MAX_N];
+    memcpy(xm, x, sizeof(double) * n);
+    memcpy(xs, ms->xs, sizeof(double) * n);
+    if (ms->sys->project &&
+        (ms->sys->project(ms->sys->ctx, xm) || ms->sys->project(ms->sys->ctx, xs)))
+        return ch_error_set(err, CH_ECALLBACK, "megno: the projection callback failed");
     double s = 0.0;
-    for (int i = 0; i < ms->sys->n; i++)
-        s += (ms->xs[i] - x[i]) * (ms->xs[i] - x[i]);
-    for (int i = 0; i < ms->sys->k; i++)
-        s += (ms->ys[i] - y[i]) * (ms->ys[i] - y[i]);
-    return sqrt(s);
+    for (int i = 0; i < n; i++) {
+        dir[i] = xs[i] - xm[i];
+        s += dir[i] * dir[i];
+    }
+    for (int i = 0; i < k; i++) {
+        dir[n + i] = ms->ys[i] - y[i];
+        s += dir[n + i] * dir[n + i];
+    }
+    *len = sqrt(s);
+    if (!(*len > 0.0) || !isfinite(*len))
+        return ch_error_set(err, CH_ENONFINITE,
+                            "megno: the shadow trajectory coincides with the main one or is "
+                            "not finite (distance %g)",
+                            *len);
+    return CH_OK;
 }
 
-/* Puts the shadow at distance d0 from (x, y) along its current offset (dir) and projects it. */
+/* Puts the shadow at distance d0 from (x, y) along dir (of length len), and measures the
+ * distance it really has (the offset as offset() sees it). */
 static ch_status place(ch_megno_state *ms, const double *x, const double *y, const double *dir,
                        double len, ch_error *err)
 {
@@ -29,15 +51,8 @@ static ch_status place(ch_megno_state *ms, const double *x, const double *y, con
         ms->xs[i] = x[i] + dir[i] * scale;
     for (int i = 0; i < k; i++)
         ms->ys[i] = y[i] + dir[n + i] * scale;
-    if (ms->sys->project && ms->sys->project(ms->sys->ctx, ms->xs))
-        return ch_error_set(err, CH_ECALLBACK, "megno: the projection callback failed");
-    ms->dist = distance(ms, x, y);
-    if (!(ms->dist > 0.0) || !isfinite(ms->dist))
-        return ch_error_set(err, CH_ENONFINITE,
-                            "megno: the shadow trajectory coincides with the main one or is "
-                            "not finite (distance %g)",
-                            ms->dist);
-    return CH_OK;
+    double d[CH_MAX_N + CH_MAX_K];
+    return offset(ms, x, y, d, &ms->dist, err);
 }
 
 ch_status ch_megno_start(ch_megno_state *ms, const ch_system *sys, const ch_method *method,
@@ -57,7 +72,12 @@ ch_status ch_megno_start(ch_megno_state *ms, const ch_system *sys, const ch_meth
         dir[i] = (double)(r >> 11) / 9007199254740992.0 - 0.5;
         len += dir[i] * dir[i];
     }
+    /* the direction as the constraints see it: the offset of a trial shadow along dir */
     ch_status st = place(ms, x, y, dir, sqrt(len), err);
+    if (!st)
+        st = offset(ms, x, y, dir, &len, err);
+    if (!st)
+        st = place(ms, x, y, dir, len, err);
     if (st)
         return st;
     st = ch_stepper_create(method, sys, &ms->shadow, err);
@@ -67,17 +87,15 @@ ch_status ch_megno_start(ch_megno_state *ms, const ch_system *sys, const ch_meth
 ch_status ch_megno_step(ch_megno_state *ms, double t, double h, const double *x,
                         const double *y, ch_error *err)
 {
-    const int n = ms->sys->n, k = ms->sys->k;
     double ts = t;
     ch_status st = ch_step(ms->shadow, &ts, h, ms->xs, ms->ys);
     if (st)
         return ch_error_set(err, st, "megno: shadow trajectory: %s",
                             ch_stepper_message(ms->shadow));
-    const double len = distance(ms, x, y);
-    if (!(len > 0.0) || !isfinite(len))
-        return ch_error_set(err, CH_ENONFINITE,
-                            "megno: shadow distance %g at t = %.17g (not positive and finite)",
-                            len, t + h);
+    double dir[CH_MAX_N + CH_MAX_K], len;
+    st = offset(ms, x, y, dir, &len, err);
+    if (st)
+        return st;
     const double dl = log(len / ms->dist);
     const double tau0 = ms->tau, tau1 = (t + h) - ms->t0;
     ms->log_growth += dl;
@@ -87,11 +105,6 @@ ch_status ch_megno_step(ch_megno_state *ms, double t, double h, const double *x,
     ms->integral_Y += 0.5 * (ms->Y + Y1) * (tau1 - tau0);
     ms->Y = Y1;
     ms->tau = tau1;
-    double dir[CH_MAX_N + CH_MAX_K];
-    for (int i = 0; i < n; i++)
-        dir[i] = ms->xs[i] - x[i];
-    for (int i = 0; i < k; i++)
-        dir[n + i] = ms->ys[i] - y[i];
     return place(ms, x, y, dir, len, err);
 }
 
