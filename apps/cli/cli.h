@@ -16,6 +16,11 @@ int ch_cli_check(int argc, char **argv);
 
 /* Subcommands that live in other files (check, bench), added by their issues. */
 #include "bench.h" /* ch_bench_command (apps/bench/) */
-#define CH_CLI_EXTRA_COMMANDS {"check", ch_cli_check}, {"bench", ch_bench_command}, {NULL, NULL}
+/* `chetayev sweep` and `chetayev section` (sweep.c, section.c). */
+int ch_cli_sweep(int argc, char **argv);
+int ch_cli_section(int argc, char **argv);
+
+#define CH_CLI_EXTRA_COMMANDS {"check", ch_cli_check}, {"bench", ch_bench_command}, \
+    {"sweep", ch_cli_sweep}, {"section", ch_cli_section}, {NULL, NULL}
 
 #endif

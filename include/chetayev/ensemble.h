@@ -34,6 +34,9 @@ typedef struct ch_member {
     double x[CH_MAX_N];
     double y[CH_MAX_K];
     void *model; /* the builder's storage for this member, handed back to release */
+    /* When set, the ensemble's event function is called with this ctx for this member (an
+     * event that reads the member's own model); NULL: the event's own ctx. */
+    void *event_ctx;
 } ch_member;
 
 /* MEGNO along one member. */

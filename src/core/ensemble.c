@@ -45,6 +45,7 @@ typedef struct member_run {
     double t_prev, g_prev;
     double x_prev[CH_MAX_N], y_prev[CH_MAX_K];
     ch_megno_state *megno;
+    ch_event event; /* the ensemble's, with the member's event_ctx */
     ch_status status; /* a failure inside the observer (which stops the driver) */
     ch_error err;
 } member_run;
@@ -56,14 +57,14 @@ static int on_state(void *ctx, double t, const double *x, const double *y)
     const ch_system *sys = w->m->sys;
     double g = 0.0;
     if (e->event)
-        g = e->event->g(e->event->ctx, t, x, y);
+        g = w->event.g(w->event.ctx, t, x, y);
     if (w->started) {
         if (w->megno && (w->status = ch_megno_step(w->megno, w->t_prev, t - w->t_prev, x, y,
                                                    &w->err)))
             return 1;
-        if (e->event && ch_event_crossed(e->event, w->g_prev, g)) {
+        if (e->event && ch_event_crossed(&w->event, w->g_prev, g)) {
             ch_crossing c;
-            w->status = ch_event_locate(sys, e->event, w->t_prev, t - w->t_prev, w->x_prev,
+            w->status = ch_event_locate(sys, &w->event, w->t_prev, t - w->t_prev, w->x_prev,
                                         w->y_prev, w->g_prev, x, y, g, &c, &w->err);
             if (w->status)
                 return 1;
@@ -135,6 +136,11 @@ ch_status ch_ensemble_run_member(const ch_ensemble *e, long member, void *acc,
     w.m = &m;
     w.acc = acc;
     w.r = r;
+    if (e->event) {
+        w.event = *e->event;
+        if (m.event_ctx)
+            w.event.ctx = m.event_ctx;
+    }
     st = ch_stepper_create(e->method, m.sys, &stepper, &err);
     if (st) {
         fail_result(r, st, "", err.message);
