@@ -220,7 +220,7 @@ static void scatter(const section_ctx *c, const char *dir, int a, int b)
             "set datafile separator ','\nset xlabel '%s' noenhanced\nset ylabel '%s' noenhanced\n"
             "set title '%s: section %s = %g' noenhanced\nunset key\nunset colorbox\n"
             "set palette rgb 33,13,10\n"
-            "plot 'section.csv' skip 1 using %d:%d:1 with dots palette\n",
+            "plot 'section.csv' skip 1 using %d:%d:1 with points pt 7 ps 0.15 palette\n",
             c->grid.columns[a], c->grid.columns[b], c->grid.o->scene,
             c->grid.columns[c->column], c->level, base + 1 + a, base + 1 + b);
     fclose(f);
