@@ -69,6 +69,22 @@ target_compile_options(chetayev_cli PRIVATE ${CH_WARNINGS})
 target_link_libraries(chetayev_cli PRIVATE chetayev::chetayev)
 include(apps/bench/peers.cmake OPTIONAL)
 
+# Sweeps and sections (apps/cli/sweep*.c, section.c): OpenMP threads over the cells, and MPI
+# ranks when Open MPI is found (CHETAYEV_MPI=OFF leaves it out). Only the program links them:
+# the library's ensembles are thread-safe and need neither.
+option(CHETAYEV_MPI "Build `chetayev sweep` and `section` with MPI where found" ON)
+find_package(OpenMP COMPONENTS C)
+if(OpenMP_C_FOUND)
+  target_link_libraries(chetayev_cli PRIVATE OpenMP::OpenMP_C)
+endif()
+if(CHETAYEV_MPI)
+  find_package(MPI COMPONENTS C)
+  if(MPI_C_FOUND)
+    target_link_libraries(chetayev_cli PRIVATE MPI::MPI_C)
+    target_compile_definitions(chetayev_cli PRIVATE CH_HAVE_MPI)
+  endif()
+endif()
+
 # The README's example program, compiled so that it cannot go stale.
 add_executable(example_heavy_top examples/heavy_top.c)
 target_compile_options(example_heavy_top PRIVATE ${CH_WARNINGS})
@@ -103,25 +119,12 @@ endif()
 add_custom_target(main-job COMMAND chetayev_cli bench --out ${CMAKE_BINARY_DIR}/bench-out
                   DEPENDS chetayev_cli USES_TERMINAL COMMENT "chetayev bench (built-in scenes)")
 
-# Sweeps and sections (apps/cli/sweep*.c, section.c): OpenMP threads over the cells, and MPI
-# ranks when Open MPI is found (CHETAYEV_MPI=OFF leaves it out). Only the program links them:
-# the library's ensembles are thread-safe and need neither.
-option(CHETAYEV_MPI "Build `chetayev sweep` and `section` with MPI where found" ON)
-find_package(OpenMP COMPONENTS C)
-if(OpenMP_C_FOUND)
-  target_link_libraries(chetayev_cli PRIVATE OpenMP::OpenMP_C)
-  if(TARGET test_ensemble)
+# The sweep end to end (tests/sweep.sh), with mpirun when MPI is built in; test_ensemble runs
+# its members on OpenMP threads.
+if(CHETAYEV_TESTS)
+  if(OpenMP_C_FOUND AND TARGET test_ensemble)
     target_link_libraries(test_ensemble PRIVATE OpenMP::OpenMP_C)
   endif()
-endif()
-if(CHETAYEV_MPI)
-  find_package(MPI COMPONENTS C)
-  if(MPI_C_FOUND)
-    target_link_libraries(chetayev_cli PRIVATE MPI::MPI_C)
-    target_compile_definitions(chetayev_cli PRIVATE CH_HAVE_MPI)
-  endif()
-endif()
-if(CHETAYEV_TESTS)
   find_program(CH_MPIEXEC NAMES mpirun mpiexec)
   add_test(NAME sweep COMMAND bash ${PROJECT_SOURCE_DIR}/tests/sweep.sh
            $<TARGET_FILE:chetayev_cli> ${PROJECT_SOURCE_DIR}

@@ -37,7 +37,7 @@ void sw_mpi_init(int *argc, char ***argv)
         mpi_on = 1;
     }
 #else
-    (void)argc, (void)argv;
+    (void)argc, (void)argv, (void)mpi_on;
 #endif
 }
 
@@ -291,7 +291,9 @@ static void run_local(const sw_runner *run, long count, sw_cell *local, long n_l
     if (run->threads > 0)
         omp_set_num_threads(run->threads);
 #endif
+#ifdef _OPENMP
 #pragma omp parallel for schedule(dynamic, 1) reduction(+ : bad)
+#endif
     for (long j = 0; j < n_local; j++) {
         const long cell = rank + j * size;
         void *acc = NULL;
@@ -316,7 +318,9 @@ static void run_local(const sw_runner *run, long count, sw_cell *local, long n_l
         free(acc);
         free(r);
         if (rank == 0) {
+#ifdef _OPENMP
 #pragma omp critical(sw_progress)
+#endif
             {
                 done++;
                 double t = now();
