@@ -224,10 +224,7 @@ static void scatter(const section_ctx *c, const char *dir, int a, int b)
             c->grid.columns[a], c->grid.columns[b], c->grid.o->scene,
             c->grid.columns[c->column], c->level, base + 1 + a, base + 1 + b);
     fclose(f);
-    char cmd[8192];
-    snprintf(cmd, sizeof cmd, "cd '%s' && gnuplot section.gp 2>/dev/null", dir);
-    if (system(cmd) != 0)
-        fprintf(stderr, "chetayev section: gnuplot failed on %s (the CSV is written)\n", path);
+    sw_gnuplot("section", dir, "section.gp");
 }
 
 int ch_cli_section(int argc, char **argv)
@@ -258,15 +255,7 @@ int ch_cli_section(int argc, char **argv)
                 fprintf(stderr, "chetayev section: --max-crossings must be 1..1e9\n");
                 goto out;
             }
-        } else if (argv[i][0] == '-' && argv[i][1]) {
-            if (rank == 0)
-                fprintf(stderr, "chetayev section: unknown option or missing value: %s\n",
-                        argv[i]);
-            goto out;
-        } else if (!o.scene) {
-            o.scene = argv[i];
-        } else {
-            fprintf(stderr, "chetayev section: more than one scene given (%s)\n", argv[i]);
+        } else if (!sw_parse_positional("section", argv[i], &o)) {
             goto out;
         }
     }
@@ -351,13 +340,8 @@ int ch_cli_section(int argc, char **argv)
             fprintf(stderr, "chetayev section: write error\n");
             rc = 1;
         }
-        sw_print_summary(stderr, "section", &sum);
+        sw_report("section", o.out, &sum);
         if (o.out) {
-            FILE *t = sw_open_out(o.out, "timing.txt", path, sizeof path);
-            if (t) {
-                sw_print_summary(t, "section", &sum);
-                fclose(t);
-            }
             if (plot && sw_have_gnuplot())
                 scatter(&c, o.out, pa, pb);
         }

@@ -224,10 +224,7 @@ static void heat_map(const sweep_ctx *c, const char *dir, const char *z)
             "plot 'sweep.csv' skip 1 using 1:2:%d with image failsafe\n",
             g->o->axes[0].name, g->o->axes[1].name, z, g->o->scene, zc);
     fclose(f);
-    char cmd[8192];
-    snprintf(cmd, sizeof cmd, "cd '%s' && gnuplot heatmap.gp 2>/dev/null", dir);
-    if (system(cmd) != 0)
-        fprintf(stderr, "chetayev sweep: gnuplot failed on %s (the CSV is written)\n", path);
+    sw_gnuplot("sweep", dir, "heatmap.gp");
 }
 
 static void usage(void)
@@ -262,15 +259,7 @@ int ch_cli_sweep(int argc, char **argv)
                 goto out;
             }
             measures[n_meas++] = argv[++i];
-        } else if (argv[i][0] == '-' && argv[i][1]) {
-            if (rank == 0)
-                fprintf(stderr, "chetayev sweep: unknown option or missing value: %s\n",
-                        argv[i]);
-            goto out;
-        } else if (!o.scene) {
-            o.scene = argv[i];
-        } else {
-            fprintf(stderr, "chetayev sweep: more than one scene given (%s)\n", argv[i]);
+        } else if (!sw_parse_positional("sweep", argv[i], &o)) {
             goto out;
         }
     }
@@ -330,13 +319,8 @@ int ch_cli_sweep(int argc, char **argv)
             fprintf(stderr, "chetayev sweep: write error\n");
             rc = 1;
         }
-        sw_print_summary(stderr, "sweep", &sum);
+        sw_report("sweep", o.out, &sum);
         if (o.out) {
-            FILE *t = sw_open_out(o.out, "timing.txt", path, sizeof path);
-            if (t) {
-                sw_print_summary(t, "sweep", &sum);
-                fclose(t);
-            }
             if (o.n_axes == 2 && c.n_measures > 0 && c.measures[0].kind != M_FINAL &&
                 sw_have_gnuplot())
                 heat_map(&c, o.out, measures[0]);

@@ -128,6 +128,16 @@ FILE *sw_open_out(const char *dir, const char *name, char *path, size_t len);
 /* Non-zero when gnuplot is on PATH. */
 int sw_have_gnuplot(void);
 
+/* Runs gnuplot on DIR/script in DIR (message on failure). */
+void sw_gnuplot(const char *label, const char *dir, const char *script);
+
+/* A non-option argument (the scene) of command cmd; 0 with a message for an unknown option or
+ * a second scene. */
+int sw_parse_positional(const char *cmd, const char *arg, sw_options *o);
+
+/* The summary line to stderr and, with out, to out/timing.txt. */
+void sw_report(const char *label, const char *out, const sw_summary *s);
+
 /* The sweep and section commands. */
 int ch_cli_sweep(int argc, char **argv);
 int ch_cli_section(int argc, char **argv);

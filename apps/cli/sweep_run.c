@@ -264,6 +264,44 @@ FILE *sw_open_out(const char *dir, const char *name, char *path, size_t len)
 
 int sw_have_gnuplot(void) { return system("command -v gnuplot >/dev/null 2>&1") == 0; }
 
+void sw_gnuplot(const char *label, const char *dir, const char *script)
+{
+    char cmd[8192];
+    snprintf(cmd, sizeof cmd, "cd '%s' && gnuplot %s 2>/dev/null", dir, script);
+    if (system(cmd) != 0)
+        fprintf(stderr, "chetayev %s: gnuplot failed on %s/%s (the CSV is written)\n", label,
+                dir, script);
+}
+
+int sw_parse_positional(const char *cmd, const char *arg, sw_options *o)
+{
+    if (arg[0] == '-' && arg[1]) {
+        if (mpi_rank == 0)
+            fprintf(stderr, "chetayev %s: unknown option or missing value: %s\n", cmd, arg);
+        return 0;
+    }
+    if (o->scene) {
+        if (mpi_rank == 0)
+            fprintf(stderr, "chetayev %s: more than one scene given (%s)\n", cmd, arg);
+        return 0;
+    }
+    o->scene = arg;
+    return 1;
+}
+
+void sw_report(const char *label, const char *out, const sw_summary *s)
+{
+    sw_print_summary(stderr, label, s);
+    if (!out)
+        return;
+    char path[4096];
+    FILE *t = sw_open_out(out, "timing.txt", path, sizeof path);
+    if (t) {
+        sw_print_summary(t, label, s);
+        fclose(t);
+    }
+}
+
 void sw_print_summary(FILE *f, const char *label, const sw_summary *s)
 {
     fprintf(f, "chetayev %s: %ld cells, %ld failed, %.3f s, %.1f cells/s, %d rank%s x %d thread%s\n",
