@@ -41,10 +41,13 @@ fi
 "$prog" sweep "$scene" "${grid[@]}" --threads 2 --out "$tmp/t2" 2>"$tmp/t2.err"
 check "2 threads: same CSV" cmp -s "$tmp/t1/sweep.csv" "$tmp/t2/sweep.csv"
 check "2 threads named" grep -q "1 rank x 2 threads" "$tmp/t2.err"
+# Open MPI's runtime keeps allocations to the end that LeakSanitizer reports as leaks (not ours:
+# the same code without MPI runs above with leak detection on), so ranks run without it.
+mpi() { ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0 "$mpirun" "$@"; }
 if [ -n "$mpirun" ]; then
     for r in 1 2; do
         for t in 1 2; do
-            "$mpirun" -np $r "$prog" sweep "$scene" "${grid[@]}" --threads $t \
+            mpi -np $r "$prog" sweep "$scene" "${grid[@]}" --threads $t \
                 --out "$tmp/r${r}t$t" 2>"$tmp/r${r}t$t.err"
             check "$r ranks x $t threads: exits 0" test $? -eq 0
             check "$r ranks x $t threads: same CSV" cmp -s "$tmp/t1/sweep.csv" \
@@ -108,7 +111,7 @@ check "cells file" grep -q "^2,1.5,ok,3000," "$tmp/s1/cells.csv"
 "$prog" section "$ko" "${sec[@]}" --threads 2 --out "$tmp/s2" 2>/dev/null
 check "section, 2 threads: same CSV" cmp -s "$tmp/s1/section.csv" "$tmp/s2/section.csv"
 if [ -n "$mpirun" ]; then
-    "$mpirun" -np 2 "$prog" section "$ko" "${sec[@]}" --threads 1 --out "$tmp/s3" 2>/dev/null
+    mpi -np 2 "$prog" section "$ko" "${sec[@]}" --threads 1 --out "$tmp/s3" 2>/dev/null
     check "section, 2 ranks: same CSV" cmp -s "$tmp/s1/section.csv" "$tmp/s3/section.csv"
 fi
 if command -v gnuplot >/dev/null; then
