@@ -65,6 +65,14 @@ check "failed cell recorded" grep -q "^-1,.*inertia" "$tmp/failed.csv"
 check "failed cell counted" grep -q "2 cells, 1 failed" "$tmp/failed.err"
 check "other cell ran" grep -q "^1.25,ok,200," "$tmp/failed.csv"
 
+# Any model through its descriptor: the spherical pendulum's keys, invariants and columns.
+"$prog" sweep "$src/scenes/spherical_pendulum.ini" --vary pendulum.g=1:3:3 --measure max:x3 \
+    --duration 0.5 >"$tmp/sp.csv" 2>/dev/null
+check "second model: exits 0" test $? -eq 0
+check "second model: its header" test "$(head -1 "$tmp/sp.csv")" = \
+    "pendulum.g,status,steps,drift_energy,drift_vertical_momentum,drift_norm_error,max_x3,message"
+check "second model: 3 cells ok" test "$(grep -c ',ok,100,' "$tmp/sp.csv")" -eq 3
+
 # Bad input: exit 2, one message naming the flag, nothing run.
 bad() { # name, expected text, arguments...
     local name=$1 text=$2
