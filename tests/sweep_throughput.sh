@@ -13,15 +13,23 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 grid=(sweep "$src/scenes/vibrating_support.ini" --vary accelerating_frame.amplitude=0:1600:16
       --vary accelerating_frame.frequency=50:250:12 --measure max_tilt --duration 2)
-best() { # label, command...: prints the best cells/s of $repeats runs
-    local label=$1 b=0 r
+# On a loaded machine the wall-clock rate says how much CPU the run was given; the rate per
+# CPU second (user + system of all threads and ranks) says what the parallel run costs, so it
+# is printed too: equal per-CPU rates mean no parallel overhead, and the speed-up on idle cores
+# would be the core count.
+TIMEFORMAT='%U %S'
+best() { # label, command...: the best cells/s of $repeats runs, and cells per CPU second
+    local label=$1 b=0 r c cpu=0
     shift
     for _ in $(seq "$repeats"); do
-        "$@" --out "$tmp/o" 2>/dev/null >/dev/null
+        c=$( { time "$@" --out "$tmp/o" 2>/dev/null >/dev/null; } 2>&1 )
         r=$(sed -n 's/.* \([0-9.]*\) cells\/s.*/\1/p' "$tmp/o/timing.txt")
+        n=$(sed -n 's/.*: \([0-9]*\) cells,.*/\1/p' "$tmp/o/timing.txt")
+        cpu=$(awk -v a="$cpu" -v n="$n" -v u="${c% *}" -v s="${c#* }" \
+            'BEGIN {v = n / (u + s); print (v > a) ? v : a}')
         b=$(awk -v a="$b" -v c="$r" 'BEGIN {print (c > a) ? c : a}')
     done
-    echo "$label $b"
+    printf '%s %s (per CPU second: %.1f)\n' "$label" "$b" "$cpu"
 }
 t1=$(best "1 rank x 1 thread " "$prog" "${grid[@]}" --threads 1)
 t2=$(best "1 rank x 2 threads" "$prog" "${grid[@]}" --threads 2)
@@ -33,8 +41,9 @@ if command -v mpirun >/dev/null; then
     echo "$r1"
     echo "$r2"
 fi
-awk -v a="${t1##* }" -v b="${t2##* }" 'BEGIN {printf "threads: speed-up %.2f\n", b / a}'
+rate() { echo "$1" | sed 's/.* \([0-9.]*\) (per CPU.*/\1/'; }
+awk -v a="$(rate "$t1")" -v b="$(rate "$t2")" 'BEGIN {printf "threads: speed-up %.2f\n", b / a}'
 if [ -n "${r2:-}" ]; then
-    awk -v a="${r1##* }" -v b="${r2##* }" 'BEGIN {printf "ranks: speed-up %.2f\n", b / a}'
+    awk -v a="$(rate "$r1")" -v b="$(rate "$r2")" 'BEGIN {printf "ranks: speed-up %.2f\n", b / a}'
 fi
 echo "load average: $(cut -d' ' -f1-3 /proc/loadavg)"
