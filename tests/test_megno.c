@@ -45,10 +45,10 @@ static const top_spec chaotic = {{{1, 1.5, 2}, 1, {1, 1, 0}, 1, 1, 0},
                                  {0.5, 1, 0.5},
                                  1e-12};
 
-static ch_megno megno_of(const top_spec *s, const char *method, double h, double T)
+static ch_megno megno_d0(const top_spec *s, const char *method, double h, double T, double d0)
 {
     ch_ensemble e = {.count = 1, .method = ch_method_find(method), .step = h, .duration = T,
-                     .build = build, .megno = 1, .ctx = (void *)s};
+                     .build = build, .megno = 1, .megno_d0 = d0, .ctx = (void *)s};
     ch_member_result r;
     ch_status st = ch_ensemble_run_member(&e, 0, NULL, &r);
     if (st)
@@ -56,6 +56,11 @@ static ch_megno megno_of(const top_spec *s, const char *method, double h, double
     assert_int_equal(st, CH_OK);
     assert_true(r.has_megno);
     return r.megno;
+}
+
+static ch_megno megno_of(const top_spec *s, const char *method, double h, double T)
+{
+    return megno_d0(s, method, h, T, 0.0);
 }
 
 /* Quasi-periodic motion: |delta| grows linearly, so <Y> -> 2 from below like (ln t)^2 / t
@@ -161,6 +166,26 @@ static void chaotic_top_megno_slope_is_the_exponent(void **state)
     CH_ASSERT_LE(4.0, m.mean_Y);
 }
 
+/* The shadow's error, measured: MEGNO with d0 = 1e-6 against the default 1e-7 on both reference
+ * cases. Renormalised every step, the shadow's linearisation error is O(d0) relative per step
+ * and does not compound, so the two agree far inside 1e-3 relative; rounding (eps / d0 per step)
+ * would not: d0 = 1e-9 moves the Lagrange top's <Y> by 3%, and a shadow left unrenormalised
+ * leaves the linear regime of the chaotic top within T. */
+static void shadow_error_is_small(void **state)
+{
+    (void)state;
+    const top_spec *cases[2] = {&lagrange, &chaotic};
+    const double T[2] = {400, 150}, h[2] = {0.005, 0.01};
+    for (int i = 0; i < 2; i++) {
+        ch_megno a = megno_d0(cases[i], "rk8", h[i], T[i], 1e-6);
+        ch_megno b = megno_of(cases[i], "rk8", h[i], T[i]);
+        print_message("%s: <Y> = %.6f (d0 = 1e-6), %.6f (1e-7)\n", i ? "chaotic" : "Lagrange",
+                      a.mean_Y, b.mean_Y);
+        CH_ASSERT_NEAR(a.mean_Y, b.mean_Y, 1e-3 * fabs(b.mean_Y));
+        CH_ASSERT_NEAR(a.Y, b.Y, 1e-3 * fabs(b.Y));
+    }
+}
+
 /* Bad descriptions are refused with the field named; a member's failure is its result. */
 static void bad_ensembles(void **state)
 {
@@ -194,6 +219,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(bad_ensembles),
+        cmocka_unit_test(shadow_error_is_small),
         cmocka_unit_test(chaotic_top_megno_slope_is_the_exponent),
         cmocka_unit_test(lagrange_top_megno_tends_to_two),
     };

@@ -15,7 +15,10 @@
  * shadow trajectory at distance d0, renormalised back to d0 after every step (Benettin et al.
  * 1980), integrated by the same method: generic for any system and method. Its error against
  * the variational equations is O(d0) relative (the neglected second-order terms) plus
- * O(eps / d0) (rounding of the difference); d0 = 1e-8 balances the two near 1e-8. */
+ * O(eps / d0) per step (rounding of the difference). The rounding part accumulates over a long
+ * regular orbit, whose tangent vector grows only linearly: the default d0 = 1e-7 keeps both
+ * small (MEGNO changes by less than 2e-4 relative from d0 = 1e-6 to 1e-7 on the Lagrange and the
+ * chaotic top, tests/test_megno.c, while d0 = 1e-9 moves the Lagrange top's <Y> by 3%). */
 #ifndef CHETAYEV_ENSEMBLE_H
 #define CHETAYEV_ENSEMBLE_H
 
@@ -80,7 +83,7 @@ typedef struct ch_ensemble {
     const ch_event *event;
     int (*on_crossing)(void *ctx, long member, const ch_member *m, void *acc,
                        const ch_crossing *c);
-    /* Non-zero: compute MEGNO with a shadow trajectory at distance megno_d0 (0: 1e-8). */
+    /* Non-zero: compute MEGNO with a shadow trajectory at distance megno_d0 (0: 1e-7). */
     int megno;
     double megno_d0;
     void *ctx;

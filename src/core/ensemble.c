@@ -150,7 +150,7 @@ ch_status ch_ensemble_run_member(const ch_ensemble *e, long member, void *acc,
         st = ch_state_validate(m.sys, m.x, m.y, 1e-12, &err);
         if (!st)
             st = ch_megno_start(&megno, m.sys, e->method, m.t0, m.x, m.y,
-                                e->megno_d0 > 0.0 ? e->megno_d0 : 1e-8, &err);
+                                e->megno_d0 > 0.0 ? e->megno_d0 : 1e-7, &err);
         if (st) {
             fail_result(r, st, "", err.message);
             ch_megno_free(&megno);
