@@ -27,7 +27,8 @@ check "sweep exits 0" test $? -eq 0
 check "12 cells + header" test "$(wc -l <"$tmp/t1/sweep.csv")" -eq 13
 check "header" grep -q "^accelerating_frame.amplitude,accelerating_frame.frequency,status,steps," \
     "$tmp/t1/sweep.csv"
-check "cells in order" test "$(sed -n '2p;3p;5p' "$tmp/t1/sweep.csv" | cut -d, -f1,2 | tr '\n' ' ')" \
+check "cells in order" test \
+    "$(sed -n '2p;3p;5p' "$tmp/t1/sweep.csv" | cut -d, -f1,2 | tr '\n' ' ')" \
     = "0,50 0,125 533.33333333333337,50 "
 check "all cells ok" test "$(cut -d, -f3 "$tmp/t1/sweep.csv" | sort | uniq -c | awk '{print $2}' \
     | tr '\n' ' ')" = "ok status "

@@ -112,8 +112,9 @@ static double section_error(const ch_method *method, double h, double T, double 
 }
 
 /* Every method: each crossing within the Hermite bound h^4 nu^3 / 384 (|q''''| = A w nu^4 / 2
- * and |dq/dt| = A w nu cos(pi / 6) at the root, ratio below nu^3) plus twice the method's nodal error as a time (the basis has
- * |h00| + |h01| = 1 and the slope terms add (4/27) h L e <= e for h nu < 1.7). */
+ * and |dq/dt| = A w nu cos(pi / 6) at the root, ratio below nu^3) plus twice the method's nodal
+ * error as a time (the basis has |h00| + |h01| = 1 and the slope terms add (4/27) h L e <= e for
+ * h nu < 1.7). */
 static void every_method_within_the_interpolant_bound(void **state)
 {
     (void)state;

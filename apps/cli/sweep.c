@@ -61,7 +61,8 @@ static int observe(void *ctx, long cell, const ch_member *m, void *accp, double 
     }
     for (int i = 0; i < g->n_invariants; i++)
         if (acc->inv_index[i] >= 0)
-            acc->inv_drift[i] = fmax(acc->inv_drift[i], fabs(inv[acc->inv_index[i]] - acc->inv0[i]));
+            acc->inv_drift[i] =
+                fmax(acc->inv_drift[i], fabs(inv[acc->inv_index[i]] - acc->inv0[i]));
     const int final = t == m->t0 + g->duration;
     if (c->need_rows || final) {
         double row[SW_MAX_COLUMNS];

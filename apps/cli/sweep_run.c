@@ -304,7 +304,8 @@ void sw_report(const char *label, const char *out, const sw_summary *s)
 
 void sw_print_summary(FILE *f, const char *label, const sw_summary *s)
 {
-    fprintf(f, "chetayev %s: %ld cells, %ld failed, %.3f s, %.1f cells/s, %d rank%s x %d thread%s\n",
+    fprintf(f,
+            "chetayev %s: %ld cells, %ld failed, %.3f s, %.1f cells/s, %d rank%s x %d thread%s\n",
             label, s->cells, s->failed, s->seconds,
             s->seconds > 0 ? (double)s->cells / s->seconds : 0.0, s->ranks,
             s->ranks == 1 ? "" : "s", s->threads, s->threads == 1 ? "" : "s");

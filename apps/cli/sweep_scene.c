@@ -138,7 +138,8 @@ ch_status sw_scene_build(const sw_scene *s, const sw_axis *axes, int n_axes,
         if (!st && (st = ch_model_override(text, a, err))) {
             char inner[sizeof err->message];
             memcpy(inner, err->message, sizeof inner);
-            snprintf(err->message, sizeof err->message, "--vary %.60s: %.180s", axes[j].name, inner);
+            snprintf(err->message, sizeof err->message, "--vary %.60s: %.180s", axes[j].name,
+                     inner);
         }
     }
     if (!st)
