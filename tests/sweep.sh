@@ -58,6 +58,14 @@ if [ -n "$mpirun" ]; then
     check "2 ranks named" grep -q "2 ranks x 2 threads" "$tmp/r2t2.err"
 fi
 
+# Progress: none for a short run (only the summary), a line per cell with --progress 0.
+check "short run: summary only" test "$(wc -l <"$tmp/t1.err")" -eq 1
+"$prog" sweep "$scene" --vary gravity.g=0:9.81:4 --duration 0.1 --threads 1 --progress 0 \
+    >/dev/null 2>"$tmp/progress.err"
+check "progress lines: cells, rate, time left" test \
+    "$(grep -cE '^chetayev sweep: [123]/4 cells, [0-9.]+ cells/s, ~[0-9]+ s left$' \
+    "$tmp/progress.err")" -eq 3
+
 # A cell that cannot be built (negative inertia) is a row with its status and message.
 "$prog" sweep "$scene" --vary "body.inertia[0]=-1:1.25:2" --measure max_tilt --duration 0.1 \
     >"$tmp/failed.csv" 2>"$tmp/failed.err"

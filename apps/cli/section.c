@@ -235,7 +235,7 @@ int ch_cli_section(int argc, char **argv)
     static section_ctx c;
     memset(&c, 0, sizeof c);
     sw_options o = {0};
-    o.step = o.duration = o.energy = NAN;
+    o.step = o.duration = o.energy = o.progress = NAN;
     const char *plane = NULL, *plot = NULL;
     double max_crossings = 100000;
     for (int i = 0; i < argc; i++) {
@@ -265,7 +265,8 @@ int ch_cli_section(int argc, char **argv)
                     "chetayev section: %s\nusage: chetayev section SCENE --plane "
                     "COLUMN[=VALUE][:up|down|both] [--vary SECTION.KEY=LO:HI:N ...]\n"
                     "       [--plot COLUMN,COLUMN] [--energy E] [--method NAME] [--step H]\n"
-                    "       [--duration T] [--threads N] [--out DIR] [--max-crossings N]\n",
+                    "       [--duration T] [--threads N] [--out DIR] [--max-crossings N]\n"
+                    "       [--progress SECONDS]\n",
                     o.scene ? "--plane is required" : "a SCENE is required");
         goto out;
     }
@@ -285,7 +286,7 @@ int ch_cli_section(int argc, char **argv)
         goto free_grid;
     }
     sw_runner run = {&e, sizeof(section_acc), NULL, collect, acc_free, &c, o.threads,
-                     "section"};
+                     "section", isnan(o.progress) ? 3.0 : o.progress};
     sw_summary sum;
     rc = 1;
     if (sw_run(&run, cells, &sum)) {

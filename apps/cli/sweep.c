@@ -234,7 +234,7 @@ static void usage(void)
             "usage: chetayev sweep SCENE --vary SECTION.KEY=LO:HI:N [--vary ...]\n"
             "       [--measure max:COL|min:COL|max_tilt|megno|final ...] [--energy E]\n"
             "       [--method NAME] [--step H] [--duration T] [--threads N] [--out DIR]\n"
-            "       [--max-cells N]\n");
+            "       [--max-cells N] [--progress SECONDS]\n");
 }
 
 int ch_cli_sweep(int argc, char **argv)
@@ -245,7 +245,7 @@ int ch_cli_sweep(int argc, char **argv)
     static sweep_ctx c;
     memset(&c, 0, sizeof c);
     sw_options o = {0};
-    o.step = o.duration = o.energy = NAN;
+    o.step = o.duration = o.energy = o.progress = NAN;
     const char *measures[MAX_MEASURES];
     int n_meas = 0;
     for (int i = 0; i < argc; i++) {
@@ -298,7 +298,8 @@ int ch_cli_sweep(int argc, char **argv)
         fprintf(stderr, "chetayev sweep: out of memory for %ld cells\n", c.grid.count);
         goto free_grid;
     }
-    sw_runner run = {&e, sizeof(sweep_acc), NULL, collect, NULL, &c, o.threads, "sweep"};
+    sw_runner run = {&e, sizeof(sweep_acc), NULL, collect, NULL, &c, o.threads, "sweep",
+                     isnan(o.progress) ? 3.0 : o.progress};
     sw_summary sum;
     rc = 1;
     if (sw_run(&run, cells, &sum)) {

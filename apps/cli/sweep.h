@@ -66,6 +66,7 @@ typedef struct sw_options {
     int threads;                   /* 0: OpenMP's default */
     const char *out;               /* directory, or NULL: CSV to stdout */
     double max_cells;
+    double progress; /* --progress S: progress lines after S seconds (NAN: 3) */
 } sw_options;
 
 /* Parses one common option at argv[*i] (advancing *i past its value); 1 when consumed, 0 when
@@ -100,6 +101,7 @@ typedef struct sw_runner {
     void *ctx;
     int threads;
     const char *label; /* "sweep" or "section", for progress and the summary */
+    double progress_after; /* seconds before the first progress line */
 } sw_runner;
 
 /* Returns 0 on success; fills the summary figures. */

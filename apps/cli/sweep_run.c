@@ -142,7 +142,7 @@ int sw_parse_common(const char *cmd, int argc, char **argv, int *i, sw_options *
     const char *a = argv[*i], *v = *i + 1 < argc ? argv[*i + 1] : NULL;
     int takes = !strcmp(a, "--vary") || !strcmp(a, "--method") || !strcmp(a, "--step") ||
                 !strcmp(a, "--duration") || !strcmp(a, "--threads") || !strcmp(a, "--out") ||
-                !strcmp(a, "--energy") || !strcmp(a, "--max-cells");
+                !strcmp(a, "--energy") || !strcmp(a, "--max-cells") || !strcmp(a, "--progress");
     if (!takes)
         return 0;
     if (!v) {
@@ -198,6 +198,12 @@ int sw_parse_common(const char *cmd, int argc, char **argv, int *i, sw_options *
             o->threads = (int)d;
         } else if (!strcmp(a, "--energy")) {
             o->energy = d;
+        } else if (!strcmp(a, "--progress")) {
+            if (!(d >= 0.0)) {
+                fprintf(stderr, "chetayev %s: --progress must not be negative\n", cmd);
+                return -1;
+            }
+            o->progress = d;
         } else {
             if (!(d >= 1.0)) {
                 fprintf(stderr, "chetayev %s: --max-cells must be >= 1\n", cmd);
@@ -363,8 +369,11 @@ static void run_local(const sw_runner *run, long count, sw_cell *local, long n_l
             {
                 done++;
                 double t = now();
-                /* progress only for runs longer than a few seconds, every 2 s */
-                if (t - t_start > 3.0 && t - last_print > 2.0 && done < n_local) {
+                /* progress only for runs longer than a few seconds (--progress, default 3 s),
+                 * then every 2 s (or every cell for --progress 0) */
+                const double after = run->progress_after;
+                if (t - t_start > after && t - last_print > fmin(2.0, after) &&
+                    done < n_local) {
                     double rate = (double)done / (t - t_start);
                     fprintf(stderr, "chetayev %s: %ld/%ld cells%s, %.1f cells/s, ~%.0f s left\n",
                             run->label, done * size, count, size > 1 ? " (rank 0's share)" : "",
