@@ -26,7 +26,7 @@ static void usage(FILE *f)
             "  bench [SCENE...] [--long] [--smoke] [--out DIR]\n"
             "                  work-precision and invariant drift of every method and the peers\n"
             "  sweep SCENE --vary SECTION.KEY=LO:HI:N [--vary ...] [--measure NAME ...]\n"
-            "                  a grid of scenes on all cores (and MPI ranks): one CSV row per cell\n"
+            "                  a grid of scenes on all cores and MPI ranks, a CSV row per cell\n"
             "  section SCENE --plane COLUMN=VALUE [--vary ...] [--plot COLUMN,COLUMN]\n"
             "                  Poincare sections: the crossings of a plane, CSV and scatter plot\n"
             "  --help          this text\n"
