@@ -14,6 +14,9 @@ int ch_cli_parse_double(const char *flag, const char *s, double *out);
 /* `chetayev run [SCENE]` (run.c). */
 int ch_cli_run(int argc, char **argv);
 
+/* `chetayev models [NAME]` (models.c). */
+int ch_cli_models(int argc, char **argv);
+
 /* `chetayev check SCENE` (check.c). */
 int ch_cli_check(int argc, char **argv);
 
@@ -23,7 +26,8 @@ int ch_cli_check(int argc, char **argv);
 int ch_cli_sweep(int argc, char **argv);
 int ch_cli_section(int argc, char **argv);
 
-#define CH_CLI_EXTRA_COMMANDS {"check", ch_cli_check}, {"bench", ch_bench_command}, \
-    {"sweep", ch_cli_sweep}, {"section", ch_cli_section}, {NULL, NULL}
+#define CH_CLI_EXTRA_COMMANDS {"check", ch_cli_check}, {"bench", ch_bench_command},                \
+        {"models", ch_cli_models}, {"sweep", ch_cli_sweep}, {"section", ch_cli_section},        \
+        {NULL, NULL}
 
 #endif
