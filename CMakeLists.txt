@@ -76,6 +76,22 @@ file(RELATIVE_PATH CH_BIN_TO_SCENES ${CMAKE_INSTALL_FULL_BINDIR}
 target_compile_definitions(chetayev_cli PRIVATE CH_BIN_TO_SCENES="${CH_BIN_TO_SCENES}")
 include(apps/bench/peers.cmake OPTIONAL)
 
+# Sweeps and sections (apps/cli/sweep*.c, section.c): OpenMP threads over the cells, and MPI
+# ranks when Open MPI is found (CHETAYEV_MPI=OFF leaves it out). Only the program links them:
+# the library's ensembles are thread-safe and need neither.
+option(CHETAYEV_MPI "Build `chetayev sweep` and `section` with MPI where found" ON)
+find_package(OpenMP COMPONENTS C)
+if(OpenMP_C_FOUND)
+  target_link_libraries(chetayev_cli PRIVATE OpenMP::OpenMP_C)
+endif()
+if(CHETAYEV_MPI)
+  find_package(MPI COMPONENTS C)
+  if(MPI_C_FOUND)
+    target_link_libraries(chetayev_cli PRIVATE MPI::MPI_C)
+    target_compile_definitions(chetayev_cli PRIVATE CH_HAVE_MPI)
+  endif()
+endif()
+
 # The README's example programs, compiled so that they cannot go stale.
 foreach(ex heavy_top user_system)
   add_executable(example_${ex} examples/${ex}.c)
@@ -116,3 +132,16 @@ endif()
 # The main job of `cmake --workflow --preset run`: the program on its built-in default.
 add_custom_target(main-job COMMAND chetayev_cli bench --out ${CMAKE_BINARY_DIR}/bench-out
                   DEPENDS chetayev_cli USES_TERMINAL COMMENT "chetayev bench (built-in scenes)")
+
+# The sweep end to end (tests/sweep.sh), with mpirun when MPI is built in; test_ensemble runs
+# its members on OpenMP threads.
+if(CHETAYEV_TESTS)
+  if(OpenMP_C_FOUND AND TARGET test_ensemble)
+    target_link_libraries(test_ensemble PRIVATE OpenMP::OpenMP_C)
+  endif()
+  find_program(CH_MPIEXEC NAMES mpirun mpiexec)
+  add_test(NAME sweep COMMAND bash ${PROJECT_SOURCE_DIR}/tests/sweep.sh
+           $<TARGET_FILE:chetayev_cli> ${PROJECT_SOURCE_DIR}
+           $<$<BOOL:${MPI_C_FOUND}>:${CH_MPIEXEC}>)
+  set_tests_properties(sweep PROPERTIES LABELS unit)
+endif()

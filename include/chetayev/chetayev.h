@@ -14,5 +14,7 @@
 #include "chetayev/elliptic.h"
 #include "chetayev/pieces.h"
 #include "chetayev/model.h"
+#include "chetayev/events.h"
+#include "chetayev/ensemble.h"
 
 #endif
