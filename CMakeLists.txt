@@ -58,15 +58,14 @@ add_library(chetayev::chetayev ALIAS chetayev_static)
 add_library(chetayev::chetayev_shared ALIAS chetayev_shared)
 
 # The command-line program.
-file(GLOB CH_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/cli/*.c
-     ${PROJECT_SOURCE_DIR}/apps/bench/*.c)
+file(GLOB CH_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/cli/*.c)
 add_executable(chetayev_cli ${CH_CLI_SOURCES})
 set_target_properties(chetayev_cli PROPERTIES OUTPUT_NAME chetayev)
 target_include_directories(chetayev_cli PRIVATE ${CH_PRIVATE_INCLUDE_DIRS}
-                           ${PROJECT_SOURCE_DIR}/apps/cli ${PROJECT_SOURCE_DIR}/apps/bench)
+                           ${PROJECT_SOURCE_DIR}/apps/cli)
 target_compile_options(chetayev_cli PRIVATE ${CH_WARNINGS})
 target_link_libraries(chetayev_cli PRIVATE chetayev::chetayev)
-include(apps/bench/peers.cmake OPTIONAL)
+include(apps/bench/bench.cmake)
 
 # The README's example program, compiled so that it cannot go stale.
 add_executable(example_heavy_top examples/heavy_top.c)
@@ -100,4 +99,5 @@ endif()
 
 # The main job of `cmake --workflow --preset run`: the program on its built-in default.
 add_custom_target(main-job COMMAND chetayev_cli bench --out ${CMAKE_BINARY_DIR}/bench-out
-                  DEPENDS chetayev_cli USES_TERMINAL COMMENT "chetayev bench (built-in scenes)")
+                  DEPENDS chetayev_cli chetayev_bench USES_TERMINAL
+                  COMMENT "chetayev bench (built-in scenes)")

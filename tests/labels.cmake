@@ -1,17 +1,20 @@
 # Per-test properties: labels (`long` for the slow ones) and the checkers' _fail twins.
 set_tests_properties(test_checker_fail PROPERTIES WILL_FAIL TRUE)
 set_tests_properties(test_splitting_long_axes test_splitting_long_exact PROPERTIES LABELS "long")
-# The bench's error measures are unit-tested from their sources (apps/bench/*.c is otherwise
-# compiled into the program only).
+# The bench's parts are unit-tested from its library (apps/bench/bench.cmake).
 if(TARGET test_bench)
-  target_sources(test_bench PRIVATE ${PROJECT_SOURCE_DIR}/apps/bench/metrics.c
-                 ${PROJECT_SOURCE_DIR}/apps/bench/fused.c)
-  target_include_directories(test_bench PRIVATE ${PROJECT_SOURCE_DIR}/apps/bench)
+  target_link_libraries(test_bench PRIVATE chetayev_bench_lib)
 endif()
 # `chetayev bench --smoke`: every method gives finite figures and its order's slope.
 add_test(NAME bench_smoke COMMAND $<TARGET_FILE:chetayev_cli> bench --smoke
          --out ${CMAKE_CURRENT_BINARY_DIR}/bench-smoke)
 set_tests_properties(bench_smoke PROPERTIES LABELS "bench")
+# `chetayev` links neither GSL nor SUNDIALS; `chetayev bench` finds chetayev-bench beside it and
+# in an installed tree, and says so when it is missing.
+add_test(NAME bench_linkage COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/bench_linkage.sh
+         $<TARGET_FILE:chetayev_cli> $<TARGET_FILE:chetayev_bench> ${PROJECT_BINARY_DIR}
+         ${CMAKE_COMMAND})
+set_tests_properties(bench_linkage PROPERTIES LABELS "bench")
 include(${CMAKE_CURRENT_LIST_DIR}/hard/hard.cmake)
 # Exported names carry the ch_ prefix.
 add_test(NAME exported_names COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/exported_names.sh

@@ -15,7 +15,8 @@ int ch_cli_parse_double(const char *flag, const char *s, double *out);
 int ch_cli_check(int argc, char **argv);
 
 /* Subcommands that live in other files (check, bench), added by their issues. */
-#include "bench.h" /* ch_bench_command (apps/bench/) */
-#define CH_CLI_EXTRA_COMMANDS {"check", ch_cli_check}, {"bench", ch_bench_command}, {NULL, NULL}
+/* `chetayev bench ...` (bench.c): runs the benchmark program chetayev-bench. */
+int ch_cli_bench(int argc, char **argv);
+#define CH_CLI_EXTRA_COMMANDS {"check", ch_cli_check}, {"bench", ch_cli_bench}, {NULL, NULL}
 
 #endif
