@@ -5,10 +5,20 @@ set_tests_properties(test_splitting_long_axes test_splitting_long_exact PROPERTI
 if(TARGET test_bench)
   target_link_libraries(test_bench PRIVATE chetayev_bench_lib)
 endif()
-# `chetayev bench --smoke`: every method gives finite figures and its order's slope.
-add_test(NAME bench_smoke COMMAND $<TARGET_FILE:chetayev_cli> bench --smoke
-         --out ${CMAKE_CURRENT_BINARY_DIR}/bench-smoke)
-set_tests_properties(bench_smoke PROPERTIES LABELS "bench")
+# `chetayev bench --smoke`: every method gives finite figures and its order's slope, and the run
+# reports its progress on stderr.
+add_test(NAME bench_smoke COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/bench_smoke.sh
+         $<TARGET_FILE:chetayev_cli> ${CMAKE_CURRENT_BINARY_DIR}/bench-smoke)
+set_tests_properties(bench_smoke PROPERTIES LABELS "bench" FIXTURES_SETUP bench_smoke_out)
+# Every CSV file the smoke run writes parses with a strict RFC 4180 reader, each record as wide
+# as its header (drift.csv has no rows without the long horizon).
+add_executable(csv_check ${CMAKE_CURRENT_LIST_DIR}/csv_check.c)
+target_compile_options(csv_check PRIVATE ${CH_WARNINGS})
+set(CH_SMOKE_OUT ${CMAKE_CURRENT_BINARY_DIR}/bench-smoke)
+add_test(NAME bench_csv COMMAND csv_check ${CH_SMOKE_OUT}/drift.csv --rows
+         ${CH_SMOKE_OUT}/workprecision.csv ${CH_SMOKE_OUT}/summary.csv
+         ${CH_SMOKE_OUT}/ratios.csv ${CH_SMOKE_OUT}/fastest.csv)
+set_tests_properties(bench_csv PROPERTIES LABELS "bench" FIXTURES_REQUIRED bench_smoke_out)
 # `chetayev` links neither GSL nor SUNDIALS; `chetayev bench` finds chetayev-bench beside it and
 # in an installed tree, and says so when it is missing.
 add_test(NAME bench_linkage COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/bench_linkage.sh

@@ -1,12 +1,17 @@
-/* The benchmark's measures (apps/bench/metrics.c), its hand-written right-hand side (apps/bench/model.h)
- * and its fused kernels (apps/bench/fused.c): the figures `chetayev bench` prints are only as good
- * as these. */
+/* The benchmark's measures (apps/bench/metrics.c), its hand-written right-hand side
+ * (apps/bench/model.h), its fused kernels (apps/bench/fused.c), its CSV text fields and its solver
+ * list: the figures `chetayev bench` prints are only as good as these. */
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
+#include "csv_rfc4180.h"
 #include "fused.h"
 #include "metrics.h"
 #include "model.h"
+#include "report.h"
+#include "scenes.h"
 #include "testutil.h"
 
 /* ---- final-state errors ------------------------------------------------------------------ */
@@ -342,6 +347,90 @@ static void test_body_from_model_free(void **state)
     assert_int_equal(b.axis_order[2], 2);
 }
 
+/* ---- CSV ---------------------------------------------------------------------------------- */
+
+/* Reads every record of text; returns the number, or -1 on a malformed one. */
+static int csv_records(const char *text, csv_record *last)
+{
+    FILE *f = tmpfile();
+    assert_non_null(f);
+    fputs(text, f);
+    rewind(f);
+    char err[200];
+    int line = 0, n = 0, got;
+    while ((got = csv_read(f, last, &line, err, sizeof err)) > 0)
+        n++;
+    fclose(f);
+    return got < 0 ? -1 : n;
+}
+
+/* The reader is strict, so the CSV test can fail: a bare quote, text after a closing quote and an
+ * unclosed quote are errors; an unquoted comma splits a field (the bug of issue 13's
+ * ratios.csv) and shows as one field too many. */
+static void test_csv_reader_is_strict(void **state)
+{
+    (void)state;
+    static csv_record r;
+    assert_int_equal(csv_records("a,b\n1,2\n", &r), 2);
+    assert_int_equal(r.n, 2);
+    assert_int_equal(csv_records("a,\"x, \"\"y\"\"\"\r\n", &r), 1);
+    assert_int_equal(r.n, 2);
+    assert_string_equal(r.field[1], "x, \"y\"");
+    assert_int_equal(csv_records("a,b\"c\n", &r), -1);
+    assert_int_equal(csv_records("a,\"b\"c\n", &r), -1);
+    assert_int_equal(csv_records("a,\"b\n", &r), -1);
+    assert_int_equal(csv_records("chetayev/peer CPU, T=10 final error,1\n", &r), 1);
+    assert_int_equal(r.n, 3);
+}
+
+/* What the bench writes as a text field reads back as the same text. */
+static void test_csv_text_round_trip(void **state)
+{
+    (void)state;
+    static const char *const texts[] = {"plain", "chetayev/peer CPU, T=10 final error",
+                                        "a \"quoted\" word", "two\nlines", ""};
+    for (size_t i = 0; i < sizeof texts / sizeof texts[0]; i++) {
+        FILE *f = tmpfile();
+        assert_non_null(f);
+        bench_csv_text(f, texts[i]);
+        fputs(",end\n", f);
+        rewind(f);
+        static csv_record r;
+        char err[200];
+        int line = 0;
+        assert_int_equal(csv_read(f, &r, &line, err, sizeof err), 1);
+        assert_int_equal(r.n, 2);
+        assert_string_equal(r.field[0], texts[i]);
+        assert_string_equal(r.field[1], "end");
+        fclose(f);
+    }
+}
+
+/* ---- the solver list ------------------------------------------------------------------- */
+
+/* Every registered method is either a solver or listed as skipped: none is left out silently,
+ * however long the registry is. */
+static void test_solver_list_takes_every_method(void **state)
+{
+    (void)state;
+    scene_bench *B = calloc(1, sizeof *B);
+    assert_non_null(B);
+    char msg[400];
+    assert_int_equal(bench_scene_heavy_top(&B->sc, msg, sizeof msg), 0);
+    assert_int_equal(bench_solvers_make(B, 0), 0);
+    int methods = 0;
+    for (int i = 0; i < B->nsolvers; i++)
+        methods += B->sv[i].kind == BENCH_CHETAYEV;
+    assert_int_equal(methods + B->nskipped, ch_method_count());
+    for (int i = 0; i < ch_method_count(); i++) {
+        int found = bench_find_solver(B, ch_method_at(i)->name) >= 0;
+        for (int k = 0; k < B->nskipped && !found; k++)
+            found = !strncmp(B->skipped[k], ch_method_at(i)->name, strlen(ch_method_at(i)->name));
+        assert_true(found);
+    }
+    bench_scene_free(B);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -360,6 +449,9 @@ int main(void)
         cmocka_unit_test(test_fused_rk4_is_rk4),
         cmocka_unit_test(test_fused_strang),
         cmocka_unit_test(test_body_from_model_free),
+        cmocka_unit_test(test_csv_reader_is_strict),
+        cmocka_unit_test(test_csv_text_round_trip),
+        cmocka_unit_test(test_solver_list_takes_every_method),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -27,13 +27,41 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 #endif
 
+typedef struct peer_spec peer_spec;
+
+/* One peer: its name, order (0: variable), whether its parameter is a tolerance, and how it is
+ * made (the GSL step type or the SUNDIALS integrator it uses). */
+struct peer_spec {
+    const char *name;
+    int order, adaptive;
+    const void *(*gsl_type)(void);
+    int cvode;
+    int (*make)(const bench_scene *sc, bench_solver *sv, const peer_spec *spec);
+};
+
 #if defined(CH_HAVE_GSL) || defined(CH_HAVE_SUNDIALS)
+/* What every peer solver sets up alike. */
+static void peer_init(bench_solver *sv, const peer_spec *spec, void *impl,
+                      void (*destroy)(bench_solver *),
+                      void (*run)(bench_solver *, const bench_scene *, double, double,
+                                  const bench_obs *, bench_result *))
+{
+    memset(sv, 0, sizeof *sv);
+    snprintf(sv->name, sizeof sv->name, "%s", spec->name);
+    sv->kind = BENCH_PEER;
+    sv->order = spec->order;
+    sv->adaptive = spec->adaptive;
+    sv->impl = impl;
+    sv->destroy = destroy;
+    sv->run = run;
+}
+
 /* Longest run a peer may take (internal steps), far beyond any configuration swept. */
 #define PEER_MAX_STEPS 2000000000L
 
 /* State and counters shared by every peer's right-hand side. */
 typedef struct peer_ctx {
-    const bench_body *body;
+    const bench_scene *sc;
     unsigned long evals;
 } peer_ctx;
 
@@ -70,9 +98,12 @@ static int gsl_rhs(double t, const double y[], double f[], void *params)
     (void)t;
     peer_ctx *c = params;
     c->evals++;
-    bench_rhs(c->body, y, f);
+    bench_rhs(&c->sc->body, y, f);
     return GSL_SUCCESS;
 }
+
+static const void *gsl_rk4_type(void) { return gsl_odeiv2_step_rk4; }
+static const void *gsl_rk8pd_type(void) { return gsl_odeiv2_step_rk8pd; }
 
 typedef struct gsl_peer {
     peer_ctx ctx;
@@ -146,32 +177,24 @@ static void gsl_destroy(bench_solver *sv)
     sv->impl = NULL;
 }
 
-static int gsl_make(const bench_scene *sc, bench_solver *sv, const char *name,
-                    const gsl_odeiv2_step_type *type, int order, int adaptive)
+static int gsl_make(const bench_scene *sc, bench_solver *sv, const peer_spec *spec)
 {
     gsl_peer *p = calloc(1, sizeof *p);
     if (!p)
         return 0;
-    p->ctx.body = &sc->body;
+    peer_init(sv, spec, p, gsl_destroy, spec->adaptive ? gsl_adaptive_run : gsl_fixed_run);
+    p->ctx.sc = sc;
     p->sys.function = gsl_rhs;
     p->sys.jacobian = NULL;
     p->sys.dimension = 7;
     p->sys.params = &p->ctx;
-    p->step = gsl_odeiv2_step_alloc(type, 7);
-    if (adaptive)
+    p->step = gsl_odeiv2_step_alloc(spec->gsl_type(), 7);
+    if (spec->adaptive)
         p->evolve = gsl_odeiv2_evolve_alloc(7);
-    memset(sv, 0, sizeof *sv);
-    sv->impl = p;
-    sv->destroy = gsl_destroy;
-    if (!p->step || (adaptive && !p->evolve)) {
+    if (!p->step || (spec->adaptive && !p->evolve)) {
         gsl_destroy(sv);
         return 0;
     }
-    snprintf(sv->name, sizeof sv->name, "%s", name);
-    sv->kind = BENCH_PEER;
-    sv->order = order;
-    sv->adaptive = adaptive;
-    sv->run = adaptive ? gsl_adaptive_run : gsl_fixed_run;
     return 1;
 }
 #endif
@@ -182,7 +205,7 @@ static int sun_rhs(realtype t, N_Vector y, N_Vector ydot, void *user_data)
     (void)t;
     peer_ctx *c = user_data;
     c->evals++;
-    bench_rhs(c->body, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+    bench_rhs(&c->sc->body, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
     return 0;
 }
 
@@ -222,6 +245,57 @@ static void sun_free_mem(sun_peer *p)
     p->tol = NAN;
 }
 
+/* The settings CVODE and ARKODE's ERKStep share, each integrator's own function. */
+typedef struct sun_api {
+    int (*tolerances)(void *mem, realtype rel, realtype abs);
+    int (*user_data)(void *mem, void *data);
+    int (*max_steps)(void *mem, long steps);
+    int (*err_handler)(void *mem, void (*fn)(int, const char *, const char *, char *, void *),
+                       void *data);
+    int (*hnil_warns)(void *mem, int n);
+    int (*stop_time)(void *mem, realtype t);
+} sun_api;
+
+static const sun_api cvode_api = {CVodeSStolerances,     CVodeSetUserData,
+                                  CVodeSetMaxNumSteps,   CVodeSetErrHandlerFn,
+                                  CVodeSetMaxHnilWarns,  CVodeSetStopTime};
+static const sun_api erk_api = {ERKStepSStolerances,    ERKStepSetUserData,
+                                ERKStepSetMaxNumSteps,  ERKStepSetErrHandlerFn,
+                                ERKStepSetMaxHnilWarns, ERKStepSetStopTime};
+
+/* Creates the integrator for tolerance tol; returns a SUNDIALS status. */
+static int sun_create(sun_peer *p, double tol)
+{
+    const sun_api *api = p->cvode ? &cvode_api : &erk_api;
+    int r = 0;
+    if (p->cvode) {
+        if (!(p->mem = CVodeCreate(CV_ADAMS, p->sunctx)))
+            return -1;
+        r = CVodeInit(p->mem, sun_rhs, 0.0, p->y);
+        if (!r && !(p->nls = SUNNonlinSol_FixedPoint(p->y, 0, p->sunctx)))
+            r = -1;
+        if (!r)
+            r = CVodeSetNonlinearSolver(p->mem, p->nls);
+    } else {
+        if (!(p->mem = ERKStepCreate(sun_rhs, 0.0, p->y, p->sunctx)))
+            return -1;
+        r = ERKStepSetTableNum(p->mem, ARKODE_FEHLBERG_13_7_8);
+    }
+    if (!r)
+        r = api->tolerances(p->mem, tol, tol);
+    if (!r)
+        r = api->user_data(p->mem, &p->ctx);
+    if (!r)
+        r = api->max_steps(p->mem, PEER_MAX_STEPS);
+    if (!r)
+        r = api->err_handler(p->mem, sun_quiet, NULL);
+    if (!r)
+        r = api->hnil_warns(p->mem, -1);
+    if (!r)
+        p->tol = tol;
+    return r;
+}
+
 /* (Re)initialises the integrator at t = 0 from the scene; creates it when the tolerance
  * changed. Returns a SUNDIALS status. */
 static int sun_start(sun_peer *p, double T, double tol)
@@ -229,52 +303,13 @@ static int sun_start(sun_peer *p, double T, double tol)
     int r = 0;
     if (p->mem && p->tol != tol)
         sun_free_mem(p);
-    if (!p->mem) {
-        if (p->cvode) {
-            p->mem = CVodeCreate(CV_ADAMS, p->sunctx);
-            if (!p->mem)
-                return -1;
-            r = CVodeInit(p->mem, sun_rhs, 0.0, p->y);
-            if (!r)
-                r = CVodeSStolerances(p->mem, tol, tol);
-            if (!r && !(p->nls = SUNNonlinSol_FixedPoint(p->y, 0, p->sunctx)))
-                r = -1;
-            if (!r)
-                r = CVodeSetNonlinearSolver(p->mem, p->nls);
-            if (!r)
-                r = CVodeSetUserData(p->mem, &p->ctx);
-            if (!r)
-                r = CVodeSetMaxNumSteps(p->mem, PEER_MAX_STEPS);
-            if (!r)
-                r = CVodeSetErrHandlerFn(p->mem, sun_quiet, NULL);
-            if (!r)
-                r = CVodeSetMaxHnilWarns(p->mem, -1);
-        } else {
-            p->mem = ERKStepCreate(sun_rhs, 0.0, p->y, p->sunctx);
-            if (!p->mem)
-                return -1;
-            r = ERKStepSetTableNum(p->mem, ARKODE_FEHLBERG_13_7_8);
-            if (!r)
-                r = ERKStepSStolerances(p->mem, tol, tol);
-            if (!r)
-                r = ERKStepSetUserData(p->mem, &p->ctx);
-            if (!r)
-                r = ERKStepSetMaxNumSteps(p->mem, PEER_MAX_STEPS);
-            if (!r)
-                r = ERKStepSetErrHandlerFn(p->mem, sun_quiet, NULL);
-            if (!r)
-                r = ERKStepSetMaxHnilWarns(p->mem, -1);
-        }
-        if (r)
-            return r;
-        p->tol = tol;
-    } else {
-        r = p->cvode ? CVodeReInit(p->mem, 0.0, p->y)
-                     : ERKStepReInit(p->mem, sun_rhs, 0.0, p->y);
-        if (r)
-            return r;
-    }
-    return p->cvode ? CVodeSetStopTime(p->mem, T) : ERKStepSetStopTime(p->mem, T);
+    if (!p->mem)
+        r = sun_create(p, tol);
+    else
+        r = p->cvode ? CVodeReInit(p->mem, 0.0, p->y) : ERKStepReInit(p->mem, sun_rhs, 0.0, p->y);
+    if (r)
+        return r;
+    return (p->cvode ? &cvode_api : &erk_api)->stop_time(p->mem, T);
 }
 
 /* One internal step at a time (ONE_STEP mode) up to the stop time T, so that every step's
@@ -318,58 +353,53 @@ static void sun_destroy(bench_solver *sv)
     sv->impl = NULL;
 }
 
-static int sun_make(const bench_scene *sc, bench_solver *sv, const char *name, int cvode,
-                    int order)
+static int sun_make(const bench_scene *sc, bench_solver *sv, const peer_spec *spec)
 {
     sun_peer *p = calloc(1, sizeof *p);
     if (!p)
         return 0;
-    p->ctx.body = &sc->body;
-    p->cvode = cvode;
+    peer_init(sv, spec, p, sun_destroy, sun_run);
+    p->ctx.sc = sc;
+    p->cvode = spec->cvode;
     p->tol = NAN;
-    memset(sv, 0, sizeof *sv);
-    sv->impl = p;
-    sv->destroy = sun_destroy;
     if (SUNContext_Create(NULL, &p->sunctx) || !(p->y = N_VNew_Serial(7, p->sunctx))) {
         sun_destroy(sv);
         return 0;
     }
-    snprintf(sv->name, sizeof sv->name, "%s", name);
-    sv->kind = BENCH_PEER;
-    sv->order = order;
-    sv->adaptive = 1;
-    sv->run = sun_run;
     return 1;
 }
 #endif
 
-int bench_peer_solvers(const bench_scene *sc, bench_solver *sv, int max, char *what,
-                       size_t len)
+/* The peers, in the order they are listed. */
+static const peer_spec peers[] = {
+#ifdef CH_HAVE_GSL
+    {"gsl-rk4", 4, 0, gsl_rk4_type, 0, gsl_make},
+    {"gsl-rk8pd", 8, 1, gsl_rk8pd_type, 0, gsl_make},
+#endif
+#ifdef CH_HAVE_SUNDIALS
+    {"arkode-erk8", 8, 1, NULL, 0, sun_make},
+    {"cvode-adams", 0, 1, NULL, 1, sun_make},
+#endif
+    {NULL, 0, 0, NULL, 0, NULL}};
+
+int bench_peer_solvers(const bench_scene *sc, bench_solver *sv, char *what, size_t len)
 {
     int n = 0;
     what[0] = '\0';
-    (void)sv;
-    (void)max;
 #ifdef CH_HAVE_GSL
     gsl_set_error_handler_off();
     snprintf(what + strlen(what), len - strlen(what), "GSL %s (gsl_odeiv2 rk4, rk8pd)",
              GSL_VERSION);
-    if (sc->hand_ok && n < max)
-        n += gsl_make(sc, sv + n, "gsl-rk4", gsl_odeiv2_step_rk4, 4, 0);
-    if (sc->hand_ok && n < max)
-        n += gsl_make(sc, sv + n, "gsl-rk8pd", gsl_odeiv2_step_rk8pd, 8, 1);
 #endif
 #ifdef CH_HAVE_SUNDIALS
     snprintf(what + strlen(what), len - strlen(what),
              "%sSUNDIALS %s (ARKODE ERK Fehlberg 13-7-8, CVODE Adams)", what[0] ? "; " : "",
              SUNDIALS_VERSION);
-    if (sc->hand_ok && n < max)
-        n += sun_make(sc, sv + n, "arkode-erk8", 0, 8);
-    if (sc->hand_ok && n < max)
-        n += sun_make(sc, sv + n, "cvode-adams", 1, 0);
 #endif
     if (!what[0])
         snprintf(what, len, "none (neither GSL nor SUNDIALS was found by CMake)");
-    (void)sc;
+    for (int i = 0; peers[i].name && sc->hand_ok && n < BENCH_MAX_PEERS; i++)
+        n += peers[i].make(sc, sv + n, &peers[i]);
+    (void)sv;
     return n;
 }

@@ -13,6 +13,7 @@ typedef struct bench_scene {
     char name[64];
     char title[200];
     ch_rigid_body *rb;
+    const ch_system *system; /* the system every chetayev method and the monitor run on */
     double x0[4], y0[3];
     int hand_ok;     /* gravity is the only effect: peers and fused kernels apply */
     int free_body;   /* no effect at all: the exact Euler top is the reference */
@@ -60,14 +61,18 @@ struct bench_solver {
 int bench_chetayev_solver(const ch_method *m, const bench_scene *sc, bench_solver *sv,
                           char *msg, size_t len);
 
+/* Most peers and fused kernels there can be: the solver list has room for every registered
+ * method and these. */
+#define BENCH_MAX_PEERS 4
+#define BENCH_FUSED_COUNT 2
+
 /* The two fused kernels (rk4 and axis-split Strang) for a scene with hand_ok; returns the
- * number written to sv (at most 2). */
+ * number written to sv (at most BENCH_FUSED_COUNT). */
 int bench_fused_solvers(const bench_scene *sc, bench_solver *sv);
 
 /* The peers compiled in (GSL, SUNDIALS) for a scene with hand_ok; returns the number written
- * to sv (at most max), and a line naming what is compiled in into `what`. */
-int bench_peer_solvers(const bench_scene *sc, bench_solver *sv, int max, char *what,
-                       size_t len);
+ * to sv (at most BENCH_MAX_PEERS), and a line naming what is compiled in into `what`. */
+int bench_peer_solvers(const bench_scene *sc, bench_solver *sv, char *what, size_t len);
 
 /* Process CPU time in seconds (CLOCK_PROCESS_CPUTIME_ID). */
 double bench_cpu_seconds(void);

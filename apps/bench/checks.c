@@ -1,0 +1,106 @@
+/* The bench's own checks (every mode, the smoke test included): every solver produced finite
+ * figures, and fixed-step methods of order p show a work-precision slope of at least p - 0.3
+ * (DESIGN.md sec. 6) on the short horizon. */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdio.h>
+
+#include "run.h"
+
+/* Whether a successful run's figures are all finite (those the scene has). */
+static int finite_point(const bench_scene *sc, const bench_point *pt)
+{
+    int finite = isfinite(pt->cpu) && isfinite(pt->err) && isfinite(pt->att) &&
+                 isfinite(pt->mom) && pt->r.steps > 0;
+    finite &= sc->ie < 0 || isfinite(pt->energy);
+    finite &= sc->ia < 0 || isfinite(pt->area);
+    finite &= sc->in < 0 || isfinite(pt->norm);
+    return finite;
+}
+
+/* Finite figures for solver si; returns 1 when it failed (printed), *ok gets the successful
+ * runs. */
+static int check_finite(const scene_bench *B, int si, FILE *f, int *ok)
+{
+    const bench_scene *sc = &B->sc;
+    const bench_solver *sv = &B->sv[si];
+    const bench_series *S = &B->shortw[si];
+    *ok = 0;
+    for (int i = 0; i < S->n; i++) {
+        const bench_point *pt = &S->p[i];
+        if (pt->r.status)
+            continue;
+        ++*ok;
+        /* explicit methods may overflow at steps beyond their stability (euler at h = 0.5
+         * grows to 1e200 without failing); every method must be finite from h = 0.1 on */
+        if (!sv->adaptive && pt->param > 0.1)
+            continue;
+        if (!finite_point(sc, pt)) {
+            fprintf(f,
+                    "CHECK FAILED %s %s: non-finite figure at %s = %g (error %g, energy %g, "
+                    "area %g, norm %g, cpu %g)\n",
+                    sc->name, sv->name, sv->adaptive ? "tol" : "h", pt->param, pt->err,
+                    pt->energy, pt->area, pt->norm, pt->cpu);
+            return 1;
+        }
+    }
+    if (!*ok) {
+        fprintf(f, "CHECK FAILED %s %s: no successful run (%s)\n", sc->name, sv->name,
+                S->n ? S->p[S->n - 1].r.message : "no run");
+        return 1;
+    }
+    return 0;
+}
+
+/* The work-precision slope of fixed-step solver si; returns 1 when it is too shallow. */
+static int check_slope(const scene_bench *B, int si, double floor, FILE *f)
+{
+    const bench_scene *sc = &B->sc;
+    const bench_solver *sv = &B->sv[si];
+    const bench_series *S = &B->shortw[si];
+    double h[BENCH_MAX_POINTS], e[BENCH_MAX_POINTS];
+    for (int i = 0; i < S->n; i++) {
+        h[i] = S->p[i].param;
+        e[i] = S->p[i].r.status ? NAN : S->p[i].err;
+    }
+    int used = 0;
+    double slope;
+    /* the four smallest steps above the floor (a factor 2.8 in h): high-order compositions are
+     * pre-asymptotic at larger steps (split-exact-srkn6b's error falls 25x and then 2.5x per
+     * factor sqrt(2) between h = 0.5 and 0.25) */
+    int verdict = bench_order_ok(S->n, h, e, floor, 0.3, 4, sv->order, &slope, &used);
+    if (verdict < 0) {
+        fprintf(f, "check %s %s: order %d: fewer than 3 errors in (%.1e, 0.3): no slope (errors "
+                   "at round-off)\n",
+                sc->name, sv->name, sv->order, floor);
+        return 0;
+    }
+    if (!verdict) {
+        fprintf(f, "CHECK FAILED %s %s: work-precision slope %.2f over %d points, order %d needs "
+                   ">= %.1f\n",
+                sc->name, sv->name, slope, used, sv->order, sv->order - 0.3);
+        return 1;
+    }
+    fprintf(f, "check %s %s: order %d, slope %.2f over %d points: ok%s\n", sc->name, sv->name,
+            sv->order, slope, used,
+            slope > sv->order + 0.7 ? " (steeper than the order: error cancellation)" : "");
+    return 0;
+}
+
+int bench_check_scene(const scene_bench *B, FILE *f)
+{
+    if (!B->ref_ok) {
+        fprintf(f, "CHECK FAILED %s: %s\n", B->sc.name, B->ref_text);
+        return 1;
+    }
+    /* the slope fit drops points within 100x of the reference's own error */
+    double floor = 100.0 * (B->ref_agreement > 1e-12 ? B->ref_agreement : 1e-12);
+    int failed = 0;
+    for (int si = 0; si < B->nsolvers; si++) {
+        int ok;
+        failed += check_finite(B, si, f, &ok);
+        if (!B->sv[si].adaptive && B->sv[si].order > 0 && ok)
+            failed += check_slope(B, si, floor, f);
+    }
+    return failed;
+}

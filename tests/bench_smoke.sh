@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# `chetayev bench --smoke`: every method gives finite figures and its order's slope (the bench's
+# own checks, exit 1 when one fails), and the run reports its progress on stderr (issue 13):
+# with --progress 0 a line at every solver naming the phase, the solver, the runs done, the
+# elapsed time and the time left.
+# Usage: bench_smoke.sh CHETAYEV OUT_DIR
+set -u
+prog=$1
+out=$2
+rm -rf "$out"
+"$prog" bench --smoke --progress 0 --out "$out" >"$out.stdout" 2>"$out.stderr"
+rc=$?
+cat "$out.stdout"
+if [ $rc -ne 0 ]; then
+    echo "FAILED: chetayev bench --smoke exited $rc"
+    cat "$out.stderr"
+    exit 1
+fi
+fail=0
+pattern='^chetayev bench: heavy-top, T = 10 sweeps: rk4 \([0-9]+ of [0-9]+, [0-9]+ runs done\), elapsed [0-9]+ s \(phase [0-9]+ s\), about ([0-9]+ s|\?) left in this phase$'
+if ! grep -Eq "$pattern" "$out.stderr"; then
+    echo "FAILED: no progress line for rk4 in the T = 10 sweeps of the heavy top"
+    fail=1
+fi
+# every phase of every scene is reported, with its runs
+for phase in "per-step timing" "T = 10 sweeps"; do
+    for scene in heavy-top free-body; do
+        if ! grep -Eq "^chetayev bench: $scene, $phase done: [0-9]+ runs in " "$out.stderr"; then
+            echo "FAILED: no end line for $scene, $phase"
+            fail=1
+        fi
+    done
+done
+# runs are counted: the last T = 10 line of the heavy top has done some
+if ! grep -E "^chetayev bench: heavy-top, T = 10 sweeps done: [1-9][0-9]* runs" "$out.stderr" \
+    >/dev/null; then
+    echo "FAILED: the heavy top's T = 10 sweeps counted no runs"
+    fail=1
+fi
+exit $fail
