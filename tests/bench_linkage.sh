@@ -44,7 +44,8 @@ check "chetayev run still works alone" bash -c "'$tmp/alone/bin/chetayev' run --
 
 # an installed tree: bin/chetayev finds libexec/chetayev/chetayev-bench, also after a move
 "$cmake" --install "$build" --prefix "$tmp/prefix" >/dev/null
-check "installed chetayev-bench under libexec" bash -c "ls '$tmp'/prefix/libexec/chetayev/chetayev-bench"
+check "installed chetayev-bench under libexec" \
+    test -x "$tmp/prefix/libexec/chetayev/chetayev-bench"
 mv "$tmp/prefix" "$tmp/moved"
 "$tmp/moved/bin/chetayev" bench --help >"$tmp/inst.txt" 2>&1
 check "installed chetayev bench runs it" grep -q '^usage: chetayev bench' "$tmp/inst.txt"

@@ -17,7 +17,8 @@ if [ $rc -ne 0 ]; then
     exit 1
 fi
 fail=0
-pattern='^chetayev bench: heavy-top, T = 10 sweeps: rk4 \([0-9]+ of [0-9]+, [0-9]+ runs done\), elapsed [0-9]+ s \(phase [0-9]+ s\), about ([0-9]+ s|\?) left in this phase$'
+pattern='^chetayev bench: heavy-top, T = 10 sweeps: rk4 \([0-9]+ of [0-9]+, [0-9]+ runs done\), '
+pattern+='elapsed [0-9]+ s \(phase [0-9]+ s\), about ([0-9]+ s|\?) left in this phase$'
 if ! grep -Eq "$pattern" "$out.stderr"; then
     echo "FAILED: no progress line for rk4 in the T = 10 sweeps of the heavy top"
     fail=1

@@ -19,6 +19,10 @@ add_test(NAME bench_csv COMMAND csv_check ${CH_SMOKE_OUT}/drift.csv --rows
          ${CH_SMOKE_OUT}/workprecision.csv ${CH_SMOKE_OUT}/summary.csv
          ${CH_SMOKE_OUT}/ratios.csv ${CH_SMOKE_OUT}/fastest.csv)
 set_tests_properties(bench_csv PROPERTIES LABELS "bench" FIXTURES_REQUIRED bench_smoke_out)
+# `chetayev bench SCENE` benchmarks the scene's own model (the rotating platform with its frame).
+add_test(NAME bench_scene COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/bench_scene.sh
+         $<TARGET_FILE:chetayev_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/bench-scene)
+set_tests_properties(bench_scene PROPERTIES LABELS "bench")
 # `chetayev` links neither GSL nor SUNDIALS; `chetayev bench` finds chetayev-bench beside it and
 # in an installed tree, and says so when it is missing.
 add_test(NAME bench_linkage COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/bench_linkage.sh

@@ -1,5 +1,5 @@
 /* The benchmark's measures (apps/bench/metrics.c), its hand-written right-hand side
- * (apps/bench/model.h), its fused kernels (apps/bench/fused.c), its CSV text fields and its solver
+ * (apps/bench/heavy_top.h), its fused kernels (apps/bench/fused.c), its CSV text fields and its solver
  * list: the figures `chetayev bench` prints are only as good as these. */
 #include <math.h>
 #include <stdio.h>
@@ -9,7 +9,7 @@
 #include "csv_rfc4180.h"
 #include "fused.h"
 #include "metrics.h"
-#include "model.h"
+#include "heavy_top.h"
 #include "report.h"
 #include "scenes.h"
 #include "testutil.h"

@@ -66,7 +66,9 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: chetayev bench [SCENE...] [--long] [--smoke] [--out DIR] [--progress S]\n"
+            "                      [--no-builtin]\n"
             "  built-in scenes: the default heavy top and the free body; SCENE files add more\n"
+            "  --no-builtin  the SCENE files only\n"
             "  --long      adds T = 1e6 and larger budgets (takes long)\n"
             "  --smoke     quick self-check: short sweeps only (a few seconds)\n"
             "  --out       output folder for CSV and plots (default bench-out)\n"
@@ -84,6 +86,8 @@ static int parse(int argc, char **argv, bench_config *cfg, const char **files, i
             cfg->vlong = 1;
         } else if (!strcmp(a, "--smoke")) {
             cfg->smoke = 1;
+        } else if (!strcmp(a, "--no-builtin")) {
+            cfg->no_builtin = 1;
         } else if (!strcmp(a, "--out") && i + 1 < argc) {
             cfg->out = argv[++i];
         } else if (!strcmp(a, "--progress") && i + 1 < argc) {
@@ -107,6 +111,10 @@ static int parse(int argc, char **argv, bench_config *cfg, const char **files, i
             fprintf(stderr, "chetayev bench: too many scene files (at most %d)\n", max_files);
             return 2;
         }
+    }
+    if (cfg->no_builtin && !*nfiles) {
+        fprintf(stderr, "chetayev bench: --no-builtin needs a SCENE file\n");
+        return 2;
     }
     if (cfg->smoke && cfg->vlong) {
         fprintf(stderr, "chetayev bench: --smoke and --long exclude each other\n");
@@ -207,8 +215,8 @@ static int scene_run(scene_bench *B, const bench_config *cfg)
 
 int ch_bench_command(int argc, char **argv)
 {
-    bench_config cfg = {0,     0,   "bench-out", 5.0, 0.003, 2,   0.08,
-                        0.3,   10000000L, 1e-13,     1.2, 0.3,   0.0};
+    bench_config cfg = {0,   0,         0,     "bench-out", 5.0, 0.003, 2,  0.08,
+                        0.3, 10000000L, 1e-13, 1.2,         0.3, 0.0};
     const char *files[64];
     int nfiles = 0;
     int rc = parse(argc, argv, &cfg, files, &nfiles, (int)(sizeof files / sizeof files[0]));
@@ -223,16 +231,19 @@ int ch_bench_command(int argc, char **argv)
            machine);
     bench_progress_start(cfg.progress);
 
-    int nscenes = 2 + nfiles, failed = 0;
+    const int builtin = cfg.no_builtin ? 0 : 2;
+    int nscenes = builtin + nfiles, failed = 0;
     scene_bench **scenes = calloc((size_t)nscenes, sizeof *scenes);
     if (!scenes) {
         fprintf(stderr, "chetayev bench: out of memory\n");
         return 1;
     }
     /* every scene is set up (files read and checked) before anything runs */
-    for (int s = 0; s < nscenes && !rc; s++)
-        if (!(scenes[s] = scene_make(s, s >= 2 ? files[s - 2] : NULL, &cfg)))
+    for (int s = 0; s < nscenes && !rc; s++) {
+        int which = s + 2 - builtin; /* 0, 1: the built-in ones, then the files */
+        if (!(scenes[s] = scene_make(which, which >= 2 ? files[which - 2] : NULL, &cfg)))
             rc = 1;
+    }
     for (int s = 0; s < nscenes && !rc; s++) {
         int f = scene_run(scenes[s], &cfg);
         if (f < 0) {

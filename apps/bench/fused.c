@@ -34,20 +34,6 @@ void bench_fused_rk4_step(const bench_body *b, double h, double *s)
         s[i] += d[i];
 }
 
-void bench_rk4_compensated(const bench_body *b, double h, long n, double *s)
-{
-    double d[7], c[7] = {0, 0, 0, 0, 0, 0, 0};
-    for (long k = 0; k < n; k++) {
-        rk4_increment(b, h, s, d);
-        /* Kahan: c carries the part of each increment that the addition rounded away */
-        for (int i = 0; i < 7; i++) {
-            double a = d[i] + c[i], t = s[i] + a;
-            c[i] = (s[i] - t) + a;
-            s[i] = t;
-        }
-    }
-}
-
 /* Exact flow of T_a = y_a^2 / 2 I_a for time tau: omega = (y_a / I_a) e_a is constant, y
  * rotates by -theta about e_a (y' = y x omega) and lambda <- lambda (x) exp(theta e_a / 2),
  * theta = tau y_a / I_a. With `a` a constant after inlining, the indices fold away. */

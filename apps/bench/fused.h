@@ -3,7 +3,7 @@
 #ifndef CH_BENCH_FUSED_H
 #define CH_BENCH_FUSED_H
 
-#include "model.h"
+#include "heavy_top.h"
 
 /* Evaluations of the right-hand side (or of the potential's gradient) per step. */
 #define BENCH_FUSED_RK4_EVALS 4
@@ -11,11 +11,6 @@
 
 /* One classical RK4 step (Kutta 1901) of size h on bench_rhs. */
 void bench_fused_rk4_step(const bench_body *b, double h, double *s);
-
-/* n RK4 steps of size h with compensated summation of the update (Kahan 1965; Hairer, Lubich,
- * Wanner, Geometric Numerical Integration, sec. VIII.5): the round-off of many small steps
- * stays near one rounding instead of growing like sqrt(n). The bench's reference integrator. */
-void bench_rk4_compensated(const bench_body *b, double h, long n, double *s);
 
 /* One axis-split Strang step (Strang 1968; the rigid-body splitting of Touma and Wisdom 1994,
  * McLachlan 1993, Fasso 2003): V(h/2) Ta(h/2) Tb(h/2) Tc(h) Tb(h/2) Ta(h/2) V(h/2), where

@@ -1,6 +1,6 @@
-/* Peer integrators in the same process on the same right-hand side (bench_rhs of
- * apps/bench/model.h, the hand-written heavy top): GSL gsl_odeiv2 (Galassi et al., GNU Scientific
- * Library Reference Manual, ch. "Ordinary Differential Equations": rk4 at fixed steps, rk8pd
+/* Peer integrators in the same process on the same right-hand side (bench_scene_rhs: the
+ * hand-written heavy top of apps/bench/heavy_top.h where it applies, else the model's own):
+ * GSL gsl_odeiv2 (Galassi et al., GNU Scientific Library Reference Manual, ch. "Ordinary Differential Equations": rk4 at fixed steps, rk8pd
  * = Prince-Dormand 8(7) adaptive) and SUNDIALS (Hindmarsh et al., ACM TOMS 31 (2005) 363;
  * ARKODE ERKStep with the Fehlberg 13-stage 8(7) table, and CVODE's Adams-Moulton methods of
  * orders 1-12 with fixed-point iteration). Each is compiled in only when CMake found it
@@ -95,11 +95,9 @@ static void finish(bench_result *out, const double *s, long steps, unsigned long
 #ifdef CH_HAVE_GSL
 static int gsl_rhs(double t, const double y[], double f[], void *params)
 {
-    (void)t;
     peer_ctx *c = params;
     c->evals++;
-    bench_rhs(&c->sc->body, y, f);
-    return GSL_SUCCESS;
+    return bench_scene_rhs(c->sc, t, y, f) ? GSL_EBADFUNC : GSL_SUCCESS;
 }
 
 static const void *gsl_rk4_type(void) { return gsl_odeiv2_step_rk4; }
@@ -202,11 +200,10 @@ static int gsl_make(const bench_scene *sc, bench_solver *sv, const peer_spec *sp
 #ifdef CH_HAVE_SUNDIALS
 static int sun_rhs(realtype t, N_Vector y, N_Vector ydot, void *user_data)
 {
-    (void)t;
     peer_ctx *c = user_data;
     c->evals++;
-    bench_rhs(&c->sc->body, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
-    return 0;
+    /* a positive return asks SUNDIALS to retry with a smaller step; the failure is final */
+    return bench_scene_rhs(c->sc, t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot)) ? -1 : 0;
 }
 
 /* SUNDIALS would print warnings and errors to stderr; the failing call's return value is
@@ -398,7 +395,7 @@ int bench_peer_solvers(const bench_scene *sc, bench_solver *sv, char *what, size
 #endif
     if (!what[0])
         snprintf(what, len, "none (neither GSL nor SUNDIALS was found by CMake)");
-    for (int i = 0; peers[i].name && sc->hand_ok && n < BENCH_MAX_PEERS; i++)
+    for (int i = 0; peers[i].name && n < BENCH_MAX_PEERS; i++)
         n += peers[i].make(sc, sv + n, &peers[i]);
     (void)sv;
     return n;

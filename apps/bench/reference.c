@@ -5,7 +5,6 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "fused.h"
 #include "run.h"
 
 /* The reference step of a method of order p: local errors near 1e-14 per unit time. */
@@ -51,19 +50,55 @@ static double confirm(scene_bench *B, int c, char *text, size_t len)
     return a;
 }
 
-/* The compensated RK4 reference at T from the scene's start: steps doubled from 1e5 until h
- * and 2h agree to 1e-14 (the update's round-off is compensated, so only truncation is left,
- * and it falls 16-fold per halving). Returns the steps used; *self gets the h/2h agreement. */
+/* d = the RK4 increment (Kutta 1901) of bench_scene_rhs from s for a step h at time t. */
+static int rk4_increment(const bench_scene *sc, double t, double h, const double *s, double *d)
+{
+    double k[4][7], u[7];
+    static const double c[4] = {0.0, 0.5, 0.5, 1.0};
+    int bad = bench_scene_rhs(sc, t, s, k[0]);
+    for (int j = 1; j < 4; j++) {
+        for (int i = 0; i < 7; i++)
+            u[i] = s[i] + c[j] * h * k[j - 1][i];
+        bad |= bench_scene_rhs(sc, t + c[j] * h, u, k[j]);
+    }
+    for (int i = 0; i < 7; i++)
+        d[i] = h / 6.0 * (k[0][i] + 2.0 * (k[1][i] + k[2][i]) + k[3][i]);
+    return bad;
+}
+
+/* n RK4 steps of size h from the start with compensated summation of the update (Kahan 1965;
+ * Hairer, Lubich, Wanner, Geometric Numerical Integration, sec. VIII.5): the round-off of many
+ * small steps stays near one rounding instead of growing like sqrt(n). Times are i h from the
+ * step count. Returns non-zero when the right-hand side failed. */
+static int rk4_compensated(const bench_scene *sc, double h, long n, double *s)
+{
+    double d[7], c[7] = {0, 0, 0, 0, 0, 0, 0};
+    memcpy(s, sc->x0, 4 * sizeof(double));
+    memcpy(s + 4, sc->y0, 3 * sizeof(double));
+    for (long k = 0; k < n; k++) {
+        if (rk4_increment(sc, (double)k * h, h, s, d))
+            return 1;
+        /* c carries the part of each increment that the addition rounded away */
+        for (int i = 0; i < 7; i++) {
+            double a = d[i] + c[i], t = s[i] + a;
+            c[i] = (s[i] - t) + a;
+            s[i] = t;
+        }
+    }
+    return 0;
+}
+
+/* The compensated RK4 reference at T: steps doubled from 1e5 until h and 2h agree to 1e-14
+ * (only truncation is left, and it falls 16-fold per halving). Returns the steps used (0: the
+ * right-hand side failed); *self gets the h/2h agreement. */
 static long compensated_reference(const bench_scene *sc, double T, double *s1, double *self)
 {
     long n = 100000;
     double s2[7];
     for (;;) {
-        memcpy(s1, sc->x0, 4 * sizeof(double));
-        memcpy(s1 + 4, sc->y0, 3 * sizeof(double));
-        memcpy(s2, s1, 7 * sizeof(double));
-        bench_rk4_compensated(&sc->body, T / (double)n, n, s1);
-        bench_rk4_compensated(&sc->body, 2.0 * T / (double)n, n / 2, s2);
+        if (rk4_compensated(sc, T / (double)n, n, s1) ||
+            rk4_compensated(sc, 2.0 * T / (double)n, n / 2, s2))
+            return 0;
         *self = bench_state_error(s2, s2 + 4, s1, s1 + 4);
         if (!(*self > 1e-14) || n >= 6400000L)
             return n;
@@ -74,26 +109,18 @@ static long compensated_reference(const bench_scene *sc, double T, double *s1, d
 /* The model's exact solution at T from the scene's start. */
 static int exact_at(const bench_scene *sc, double T, double x[4], double y[3])
 {
-    memcpy(x, sc->x0, 4 * sizeof(double));
-    memcpy(y, sc->y0, 3 * sizeof(double));
-    return ch_euler_top_flow(sc->rb->params.inertia, T, x, y) == CH_OK;
+    return sc->exact && ch_model_reference(&sc->inst, T, x, y) == CH_OK;
 }
 
-/* The exact solution, checked by its flow property phi_T = phi_{T/2} o phi_{T/2}, and the
- * compensated RK4 when the hand formula covers the scene; returns the latter's agreement. */
+/* The model's exact solution at T (ch_model_reference), and the compensated RK4 on the hand
+ * formula when the model has one; returns the latter's agreement. */
 static double reference_exact(scene_bench *B, double T, char *text, size_t len)
 {
-    double x[4], y[3], a0 = NAN;
-    exact_at(&B->sc, T / 2, x, y);
-    ch_euler_top_flow(B->sc.rb->params.inertia, T / 2, x, y);
-    double self = bench_state_error(x, y, B->ref_x, B->ref_y);
-    snprintf(text, len,
-             "reference: the exact Euler top (ch_euler_top_flow) at every T (flow property at "
-             "T = %g: %.2e)",
-             T, self);
-    if (B->sc.hand_ok) {
-        double s1[7], selfc;
-        long n = compensated_reference(&B->sc, T, s1, &selfc);
+    double a0 = NAN, s1[7], selfc;
+    snprintf(text, len, "reference: the model's exact solution (ch_model_reference; the rigid "
+                        "body's: the exact Euler top) at every T");
+    long n = B->sc.hand_rhs ? compensated_reference(&B->sc, T, s1, &selfc) : 0;
+    if (n) {
         a0 = bench_state_error(s1, s1 + 4, B->ref_x, B->ref_y);
         size_t used = strlen(text);
         snprintf(text + used, len - used,
@@ -127,9 +154,10 @@ static int reference_method(scene_bench *B, double T, double *self, char *text, 
     return p;
 }
 
-/* A free body: the exact Euler top. Otherwise computed by the suite itself: for scenes the
- * hand-written formula covers, RK4 with compensated summation at a small step (truncation
- * ~1e-15, round-off ~1e-16); else the highest-order registered method at a small step.
+/* The model's exact solution when it has one (the free body: the exact Euler top). Otherwise
+ * computed by the suite itself: for scenes with a hand-written right-hand side, RK4 with
+ * compensated summation at a small step (truncation ~1e-15, round-off ~1e-16); else the
+ * highest-order registered method at a small step.
  * Confirmed by the highest-order registered method of another family and by a peer at a tight
  * tolerance. */
 void bench_make_reference(scene_bench *B)
@@ -141,16 +169,16 @@ void bench_make_reference(scene_bench *B)
     int p = -1;
     B->ref_ok = 0;
     B->ref_agreement = NAN;
-    if (B->sc.free_body && exact_at(&B->sc, T, B->ref_x, B->ref_y)) {
+    double s1[7];
+    long n = 0;
+    if (exact_at(&B->sc, T, B->ref_x, B->ref_y)) {
         a0 = reference_exact(B, T, text, len);
-    } else if (B->sc.hand_ok) {
-        double s1[7];
-        long n = compensated_reference(&B->sc, T, s1, &self);
+    } else if (B->sc.hand_rhs && (n = compensated_reference(&B->sc, T, s1, &self)) > 0) {
         memcpy(B->ref_x, s1, sizeof B->ref_x);
         memcpy(B->ref_y, s1 + 4, sizeof B->ref_y);
         snprintf(text, len,
-                 "reference at T = %g: RK4 with compensated summation on the hand-written "
-                 "formula, h = %.3g (%ld steps; at 2h it differs by %.2e)",
+                 "reference at T = %g: RK4 with compensated summation on the model's "
+                 "hand-written formula, h = %.3g (%ld steps; at 2h it differs by %.2e)",
                  T, T / (double)n, n, self);
     } else if ((p = reference_method(B, T, &self, text, len)) < 0) {
         return;
@@ -179,7 +207,7 @@ void bench_make_reference(scene_bench *B)
 
 int bench_reference_at(const scene_bench *B, double T, double x[4], double y[3])
 {
-    if (B->sc.free_body && B->ref_ok)
+    if (B->sc.exact && B->ref_ok)
         return exact_at(&B->sc, T, x, y);
     if (T != BENCH_T_SHORT || !B->ref_ok)
         return 0;

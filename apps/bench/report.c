@@ -79,11 +79,15 @@ static void scene_header(FILE *f, const scene_bench *B)
 {
     fprintf(f, "\nscene %s: %s\n  %s\n  peers compiled in: %s\n", B->sc.name, B->sc.title,
             B->ref_text, B->peers_line);
+    fprintf(f, "  model: %s; system %s; reference solution from the model: %s\n",
+            B->sc.inst.model->name, B->sc.system->name ? B->sc.system->name : "unnamed",
+            B->sc.exact ? "yes" : "no");
+    fprintf(f, "  start: energy %.17g, area %.17g, norm_error %.3g\n", B->sc.inv0[0],
+            B->sc.inv0[1], B->sc.inv0[2]);
     fprintf(f, "  right-hand side: chetayev methods through the library's generic ch_system of "
-               "the model;%s\n",
-            B->sc.hand_ok ? " peers and fused kernels through bench_rhs (apps/bench/model.h), "
-                            "the same formula written out by hand"
-                          : " no peers or fused kernels (effects beyond gravity)");
+               "the model; peers through %s%s\n",
+            bench_scene_rhs_name(&B->sc),
+            B->sc.hand_ok ? "; fused kernels on the same formula" : "");
     for (int i = 0; i < B->nskipped; i++)
         fprintf(f, "  skipped %s\n", B->skipped[i]);
     fprintf(f, "  invariant monitor: %.1f ns per call, subtracted from monitored runs\n",

@@ -44,6 +44,7 @@ typedef struct bench_series {
 typedef struct bench_config {
     int smoke;           /* quick self-check: small sweeps, single runs, no long horizon */
     int vlong;           /* --long: T = 1e6 as well, larger budgets, long sweeps on every scene */
+    int no_builtin;      /* the scene files only */
     const char *out;
     double progress;     /* seconds between progress lines on stderr */
     double min_time;     /* a timed batch lasts at least this long (s) */

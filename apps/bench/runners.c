@@ -1,5 +1,5 @@
 /* Solvers for chetayev methods (through the library's generic path: ch_integrate on the
- * model's ch_system) and for the fused kernels (apps/bench/fused.c on apps/bench/model.h). */
+ * model's ch_system) and for the fused kernels (apps/bench/fused.c on apps/bench/heavy_top.h). */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
@@ -64,10 +64,10 @@ int bench_chetayev_solver(const ch_method *m, const bench_scene *sc, bench_solve
 {
     ch_error err = {0, ""};
     memset(sv, 0, sizeof *sv);
-    ch_status s = ch_method_supports(m, &sc->rb->system, &err);
+    ch_status s = ch_method_supports(m, sc->system, &err);
     ch_stepper *st = NULL;
     if (!s)
-        s = ch_stepper_create(m, &sc->rb->system, &st, &err);
+        s = ch_stepper_create(m, sc->system, &st, &err);
     if (s) {
         snprintf(msg, len, "%s", err.message);
         return s;

@@ -1,26 +1,40 @@
-/* What the benchmark runs: scenes (a rigid-body model and its start) and solvers (a chetayev
+/* What the benchmark runs: scenes (a model instance and its start) and solvers (a chetayev
  * method through the generic system, a peer library, or a fused kernel), all behind one
  * interface so that every figure is measured by the same code. */
 #ifndef CH_BENCH_SOLVER_H
 #define CH_BENCH_SOLVER_H
 
 #include "chetayev/chetayev.h"
-#include "model.h"
+#include "chetayev/model.h"
+#include "heavy_top.h"
 
-/* A scene: the model (heap-allocated: its system points into it), the initial state, and
- * what the hand-written formula and the exact solution can do for it. */
+/* A scene: the model instance built from its scene text through the model descriptor (the one
+ * path from a scene to a system that `chetayev run` and `check` take too), its start, and what
+ * the descriptor says the bench may use for it. The bench runs (n, k) = (4, 3) states. */
 typedef struct bench_scene {
     char name[64];
     char title[200];
-    ch_rigid_body *rb;
-    const ch_system *system; /* the system every chetayev method and the monitor run on */
+    ch_model_instance inst;  /* owned: its system is what every chetayev method runs on */
+    const ch_system *system; /* inst.system */
     double x0[4], y0[3];
-    int hand_ok;     /* gravity is the only effect: peers and fused kernels apply */
-    int free_body;   /* no effect at all: the exact Euler top is the reference */
+    int exact;    /* the descriptor has a reference solution for this instance */
+    int hand_rhs; /* the descriptor has a hand-written right-hand side for it */
+    /* The fused kernels and the bench's copy of the hand formula (heavy_top.h) apply: the model is
+     * the rigid body with gravity as its only effect (or none), and its hand formula agrees
+     * with theirs at the start. */
+    int hand_ok;
     bench_body body; /* valid when hand_ok */
     int ie, ia, in;  /* indices of energy, area, norm_error among the invariants, or -1 */
     double inv0[3];  /* their initial values (NaN when absent) */
 } bench_scene;
+
+/* The right-hand side the peers integrate, on s = (x, y): the bench's inlined copy of the hand
+ * formula when hand_ok, else the descriptor's hand-written one, else ch_system_rhs of the
+ * scene's system. Returns 0, non-zero on failure. */
+int bench_scene_rhs(const bench_scene *sc, double t, const double *s, double *ds);
+
+/* Which of the three bench_scene_rhs uses, in words. */
+const char *bench_scene_rhs_name(const bench_scene *sc);
 
 /* Called with every state a solver produces (x = lambda, y = momenta). */
 typedef struct bench_obs {
@@ -70,7 +84,7 @@ int bench_chetayev_solver(const ch_method *m, const bench_scene *sc, bench_solve
  * number written to sv (at most BENCH_FUSED_COUNT). */
 int bench_fused_solvers(const bench_scene *sc, bench_solver *sv);
 
-/* The peers compiled in (GSL, SUNDIALS) for a scene with hand_ok; returns the number written
+/* The peers compiled in (GSL, SUNDIALS) on bench_scene_rhs; returns the number written
  * to sv (at most BENCH_MAX_PEERS), and a line naming what is compiled in into `what`. */
 int bench_peer_solvers(const bench_scene *sc, bench_solver *sv, char *what, size_t len);
 

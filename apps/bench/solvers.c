@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "run.h"
+#include "scenes.h"
 
 int bench_find_solver(const scene_bench *B, const char *name)
 {
@@ -57,8 +58,10 @@ int bench_solvers_make(scene_bench *B, int vlong)
     B->nsolvers += bench_fused_solvers(&B->sc, B->sv + B->nsolvers);
     if (!B->sc.hand_ok)
         snprintf(B->skipped[B->nskipped++], sizeof B->skipped[0],
-                 "peers and fused kernels: the scene has effects beyond gravity, which the "
-                 "hand-written right-hand side does not cover");
+                 "fused kernels: written for the rigid body with gravity as its only effect; this "
+                 "scene's model is %.40s, %.60s",
+                 B->sc.inst.model->name,
+                 B->sc.hand_rhs ? "which its hand formula does not match" : "with other effects");
     B->cost = calloc((size_t)B->nsolvers + 1, sizeof *B->cost);
     B->shortw = series(B->nsolvers);
     if (B->run_long)
@@ -87,6 +90,6 @@ void bench_scene_free(scene_bench *B)
     free(B->sv);
     free(B->cost);
     free(B->skipped);
-    free(B->sc.rb);
+    bench_scene_release(&B->sc);
     free(B);
 }

@@ -51,7 +51,8 @@ void bench_sweep_short(scene_bench *B, int si, const bench_config *cfg)
             break;
         }
         /* adaptive errors do not fall monotonically with the tolerance: no stall rule */
-        if (!sv->adaptive && S->n >= 4 && pt->err < 1e-7 && pt->err >= 0.8 * bench_min_prev(S, 3, 0)) {
+        if (!sv->adaptive && S->n >= 4 && pt->err < 1e-7 &&
+            pt->err >= 0.8 * bench_min_prev(S, 3, 0)) {
             snprintf(S->stop, sizeof S->stop, "round-off floor");
             break;
         }

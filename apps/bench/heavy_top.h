@@ -6,8 +6,8 @@
  *
  * State s = (lambda0, lambda1, lambda2, lambda3, y1, y2, y3). A body without gravity (a free
  * body) evaluates no gravity term, as the library's model does not. */
-#ifndef CH_BENCH_MODEL_H
-#define CH_BENCH_MODEL_H
+#ifndef CH_BENCH_HEAVY_TOP_H
+#define CH_BENCH_HEAVY_TOP_H
 
 #include <string.h>
 
