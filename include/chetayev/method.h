@@ -30,7 +30,12 @@ enum ch_method_need {
     CH_NEED_MECHANICAL = 1u << 2,         /* sys->mechanical */
     CH_NEED_PIECES = 1u << 3,             /* sys->pieces */
     CH_NEED_CONSTRAINTS = 1u << 4,        /* sys->constraints */
-    CH_NEED_PROJECTION = 1u << 5          /* sys->project */
+    CH_NEED_PROJECTION = 1u << 5,         /* sys->project */
+    /* Checked numerically when a stepper is created (ch_system_check's measures at a probe
+     * state, CH_CHECK_TOLERANCE; CH_EUNSUPPORTED naming the mismatch and its figure): */
+    CH_NEED_LIE_ALGEBRA = 1u << 6, /* [X_r, X_s] = c_rs^m X_m (and [X_0, X_s] = c_0s^m X_m) */
+    CH_NEED_EXP_FLOW = 1u << 7     /* exp_action, where the system has one, is the flow of
+                                      sum_s xi_s X_s for unit time */
 };
 
 /* Work counters of a stepper. */
@@ -125,6 +130,14 @@ typedef struct ch_observer {
     void *ctx;
     long every;
 } ch_observer;
+
+/* The number of fixed steps of size h > 0 from t0 to t1 (0 when t1 == t0), into *nsteps: the
+ * smallest n with n h >= |t1 - t0|, up to a slack of min(1e-12 n, 1e-6) steps that absorbs the
+ * rounding of the span and of the division (so T = N h gives N steps and never N - 1 or
+ * N + 1, for any t0). The step i starts at t0 + i h, the last one is trimmed to land on t1.
+ * CH_ESTEP when h is not positive and finite or the count exceeds 9e15 (double cannot count
+ * further), CH_ENONFINITE when t0 or t1 is not finite. Used by ch_integrate and the bench. */
+ch_status ch_step_count(double t0, double t1, double h, long *nsteps);
 
 /* Fixed-step driver from *t to t1 with step h > 0 (direction from the sign of t1 - *t); the
  * last step is trimmed to land on t1, and times are t0 + i h (not accumulated). The state is
