@@ -97,13 +97,10 @@ void bench_measure(scene_bench *B, int si, double T, double param, int timing,
     pt->energy = m.tr.max_energy;
     pt->area = m.tr.max_area;
     pt->norm = m.tr.max_norm;
-    double xr[4], yr[3];
+    double xr[BENCH_MAX_N], yr[BENCH_MAX_K];
     pt->err = pt->att = pt->mom = NAN;
-    if (!pt->r.status && bench_reference_at(B, T, xr, yr)) {
-        pt->att = bench_attitude_error(pt->r.x, xr);
-        pt->mom = bench_momentum_error(pt->r.y, yr);
-        pt->err = bench_state_error(pt->r.x, pt->r.y, xr, yr);
-    }
+    if (!pt->r.status && bench_reference_at(B, T, xr, yr))
+        pt->err = bench_scene_error(&B->sc, pt->r.x, pt->r.y, xr, yr, &pt->att, &pt->mom);
     bench_progress_run();
     if (pt->r.status) {
         pt->energy = pt->area = pt->norm = NAN;

@@ -21,8 +21,13 @@ double bench_attitude_error(const double lambda[4], const double ref[4])
 
 double bench_momentum_error(const double y[3], const double ref[3])
 {
+    return bench_vector_error(3, y, ref);
+}
+
+double bench_vector_error(int n, const double *y, const double *ref)
+{
     double d2 = 0.0, r2 = 0.0;
-    for (int i = 0; i < 3; i++) {
+    for (int i = 0; i < n; i++) {
         double d = y[i] - ref[i];
         d2 += d * d;
         r2 += ref[i] * ref[i];

@@ -10,7 +10,10 @@
  * (reported separately as |lambda|^2 - 1) does not count as a rotation. */
 double bench_attitude_error(const double lambda[4], const double ref[4]);
 
-/* Relative momentum error |y - ref| / |ref| (absolute when ref = 0). */
+/* Relative error |v - ref| / |ref| of n values (absolute when ref = 0); NaN when not finite. */
+double bench_vector_error(int n, const double *v, const double *ref);
+
+/* Relative momentum error |y - ref| / |ref| (absolute when ref = 0): bench_vector_error of 3. */
 double bench_momentum_error(const double y[3], const double ref[3]);
 
 /* Final-state error: the larger of the attitude error and the relative momentum error. */

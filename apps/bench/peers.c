@@ -1,7 +1,7 @@
 /* Peer integrators in the same process on the same right-hand side (bench_scene_rhs: the
  * hand-written heavy top of apps/bench/heavy_top.h where it applies, else the model's own):
- * GSL gsl_odeiv2 (Galassi et al., GNU Scientific Library Reference Manual, ch. "Ordinary Differential Equations": rk4 at fixed steps, rk8pd
- * = Prince-Dormand 8(7) adaptive) and SUNDIALS (Hindmarsh et al., ACM TOMS 31 (2005) 363;
+ * GSL gsl_odeiv2 (Galassi et al., GNU Scientific Library Reference Manual, ch. "Ordinary
+ * Differential Equations": rk4 at fixed steps, rk8pd = Prince-Dormand 8(7) adaptive) and SUNDIALS (Hindmarsh et al., ACM TOMS 31 (2005) 363;
  * ARKODE ERKStep with the Fehlberg 13-stage 8(7) table, and CVODE's Adams-Moulton methods of
  * orders 1-12 with fixed-point iteration). Each is compiled in only when CMake found it
  * (CH_HAVE_GSL, CH_HAVE_SUNDIALS). Tolerances are relative and absolute alike (the state is
@@ -67,20 +67,20 @@ typedef struct peer_ctx {
 
 static void load_state(const bench_scene *sc, double *s)
 {
-    memcpy(s, sc->x0, 4 * sizeof(double));
-    memcpy(s + 4, sc->y0, 3 * sizeof(double));
+    memcpy(s, sc->x0, (size_t)sc->n * sizeof(double));
+    memcpy(s + sc->n, sc->y0, (size_t)sc->k * sizeof(double));
 }
 
-static void finish(bench_result *out, const double *s, long steps, unsigned long evals, int status,
-                   const char *what)
+static void finish(bench_result *out, const bench_scene *sc, const double *s, long steps,
+                   unsigned long evals, int status, const char *what)
 {
-    memcpy(out->x, s, 4 * sizeof(double));
-    memcpy(out->y, s + 4, 3 * sizeof(double));
+    memcpy(out->x, s, (size_t)sc->n * sizeof(double));
+    memcpy(out->y, s + sc->n, (size_t)sc->k * sizeof(double));
     out->steps = steps;
     out->evals = evals;
     out->exp_evals = 0;
     int finite = 1;
-    for (int i = 0; i < 7; i++)
+    for (int i = 0; i < sc->n + sc->k; i++)
         finite &= isfinite(s[i]) != 0;
     if (!status && !finite)
         status = CH_ENONFINITE, what = "non-finite state";
@@ -115,18 +115,18 @@ static void gsl_fixed_run(bench_solver *sv, const bench_scene *sc, double T, dou
                           const bench_obs *obs, bench_result *out)
 {
     gsl_peer *p = sv->impl;
-    double s[7], err[7];
+    double s[BENCH_MAX_DIM], err[BENCH_MAX_DIM];
     load_state(sc, s);
     p->ctx.evals = 0;
     gsl_odeiv2_step_reset(p->step);
     long n;
     if (ch_step_count(0.0, T, h, &n)) {
-        finish(out, s, 0, 0, CH_ESTEP, "no step count for this T and h");
+        finish(out, sc, s, 0, 0, CH_ESTEP, "no step count for this T and h");
         return;
     }
     int status = 0;
     if (obs)
-        obs->fn(obs->ctx, 0.0, s, s + 4);
+        obs->fn(obs->ctx, 0.0, s, s + sc->n);
     long i;
     for (i = 0; i < n; i++) {
         double ti = (double)i * h, hi = i == n - 1 ? T - ti : h;
@@ -134,9 +134,9 @@ static void gsl_fixed_run(bench_solver *sv, const bench_scene *sc, double T, dou
         if (status)
             break;
         if (obs)
-            obs->fn(obs->ctx, i == n - 1 ? T : (double)(i + 1) * h, s, s + 4);
+            obs->fn(obs->ctx, i == n - 1 ? T : (double)(i + 1) * h, s, s + sc->n);
     }
-    finish(out, s, i, p->ctx.evals, status, "gsl_odeiv2_step_apply failed");
+    finish(out, sc, s, i, p->ctx.evals, status, "gsl_odeiv2_step_apply failed");
 }
 
 /* Adaptive steps through gsl_odeiv2_evolve_apply with the standard y-control (rel = abs =
@@ -145,7 +145,7 @@ static void gsl_adaptive_run(bench_solver *sv, const bench_scene *sc, double T, 
                              const bench_obs *obs, bench_result *out)
 {
     gsl_peer *p = sv->impl;
-    double s[7], t = 0.0, h = 1e-3;
+    double s[BENCH_MAX_DIM], t = 0.0, h = 1e-3;
     load_state(sc, s);
     p->ctx.evals = 0;
     gsl_odeiv2_step_reset(p->step);
@@ -154,16 +154,16 @@ static void gsl_adaptive_run(bench_solver *sv, const bench_scene *sc, double T, 
     int status = c ? 0 : CH_ENOMEM;
     long steps = 0;
     if (obs)
-        obs->fn(obs->ctx, 0.0, s, s + 4);
+        obs->fn(obs->ctx, 0.0, s, s + sc->n);
     while (!status && t < T && steps < PEER_MAX_STEPS) {
         status = gsl_odeiv2_evolve_apply(p->evolve, c, p->step, &p->sys, &t, T, &h, s);
         steps++;
         if (!status && obs)
-            obs->fn(obs->ctx, t, s, s + 4);
+            obs->fn(obs->ctx, t, s, s + sc->n);
     }
     if (c)
         gsl_odeiv2_control_free(c);
-    finish(out, s, steps, p->ctx.evals, status, "gsl_odeiv2_evolve_apply failed");
+    finish(out, sc, s, steps, p->ctx.evals, status, "gsl_odeiv2_evolve_apply failed");
 }
 
 static void gsl_destroy(bench_solver *sv)
@@ -188,11 +188,12 @@ static int gsl_make(const bench_scene *sc, bench_solver *sv, const peer_spec *sp
     p->ctx.sc = sc;
     p->sys.function = gsl_rhs;
     p->sys.jacobian = NULL;
-    p->sys.dimension = 7;
+    const size_t dim = (size_t)(sc->n + sc->k);
+    p->sys.dimension = dim;
     p->sys.params = &p->ctx;
-    p->step = gsl_odeiv2_step_alloc(spec->gsl_type(), 7);
+    p->step = gsl_odeiv2_step_alloc(spec->gsl_type(), dim);
     if (spec->adaptive)
-        p->evolve = gsl_odeiv2_evolve_alloc(7);
+        p->evolve = gsl_odeiv2_evolve_alloc(dim);
     if (!p->step || (spec->adaptive && !p->evolve)) {
         gsl_destroy(sv);
         return 0;
@@ -326,7 +327,7 @@ static void sun_run(bench_solver *sv, const bench_scene *sc, double T, double to
     long steps = 0;
     double t = 0.0;
     if (obs)
-        obs->fn(obs->ctx, 0.0, s, s + 4);
+        obs->fn(obs->ctx, 0.0, s, s + sc->n);
     while (!r && t < T && steps < PEER_MAX_STEPS) {
         r = p->cvode ? CVode(p->mem, T, p->y, &t, CV_ONE_STEP)
                      : ERKStepEvolve(p->mem, T, p->y, &t, ARK_ONE_STEP);
@@ -334,9 +335,9 @@ static void sun_run(bench_solver *sv, const bench_scene *sc, double T, double to
             r = 0, t = T;
         steps++;
         if (!r && obs)
-            obs->fn(obs->ctx, t, s, s + 4);
+            obs->fn(obs->ctx, t, s, s + sc->n);
     }
-    finish(out, s, steps, p->ctx.evals, r < 0 ? r : 0,
+    finish(out, sc, s, steps, p->ctx.evals, r < 0 ? r : 0,
            p->cvode ? "CVode failed" : "ERKStepEvolve failed");
 }
 
@@ -363,7 +364,7 @@ static int sun_make(const bench_scene *sc, bench_solver *sv, const peer_spec *sp
     p->ctx.sc = sc;
     p->cvode = spec->cvode;
     p->tol = NAN;
-    if (SUNContext_Create(NULL, &p->sunctx) || !(p->y = N_VNew_Serial(7, p->sunctx))) {
+    if (SUNContext_Create(NULL, &p->sunctx) || !(p->y = N_VNew_Serial(sc->n + sc->k, p->sunctx))) {
         sun_destroy(sv);
         return 0;
     }

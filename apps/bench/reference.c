@@ -45,7 +45,7 @@ static double confirm(scene_bench *B, int c, char *text, size_t len)
         append(text, len, "; %s at %s = %.3g failed", B->sv[c].name, param, 0.0, kind);
         return NAN;
     }
-    double a = bench_state_error(r.x, r.y, B->ref_x, B->ref_y);
+    double a = bench_scene_error(&B->sc, r.x, r.y, B->ref_x, B->ref_y, NULL, NULL);
     append(text, len, "; %s at %s = %.3g agrees to %.2e", B->sv[c].name, param, a, kind);
     return a;
 }
@@ -53,15 +53,16 @@ static double confirm(scene_bench *B, int c, char *text, size_t len)
 /* d = the RK4 increment (Kutta 1901) of bench_scene_rhs from s for a step h at time t. */
 static int rk4_increment(const bench_scene *sc, double t, double h, const double *s, double *d)
 {
-    double k[4][7], u[7];
+    double k[4][BENCH_MAX_DIM], u[BENCH_MAX_DIM];
     static const double c[4] = {0.0, 0.5, 0.5, 1.0};
+    const int dim = sc->n + sc->k;
     int bad = bench_scene_rhs(sc, t, s, k[0]);
     for (int j = 1; j < 4; j++) {
-        for (int i = 0; i < 7; i++)
+        for (int i = 0; i < dim; i++)
             u[i] = s[i] + c[j] * h * k[j - 1][i];
         bad |= bench_scene_rhs(sc, t + c[j] * h, u, k[j]);
     }
-    for (int i = 0; i < 7; i++)
+    for (int i = 0; i < dim; i++)
         d[i] = h / 6.0 * (k[0][i] + 2.0 * (k[1][i] + k[2][i]) + k[3][i]);
     return bad;
 }
@@ -72,14 +73,15 @@ static int rk4_increment(const bench_scene *sc, double t, double h, const double
  * step count. Returns non-zero when the right-hand side failed. */
 static int rk4_compensated(const bench_scene *sc, double h, long n, double *s)
 {
-    double d[7], c[7] = {0, 0, 0, 0, 0, 0, 0};
-    memcpy(s, sc->x0, 4 * sizeof(double));
-    memcpy(s + 4, sc->y0, 3 * sizeof(double));
+    double d[BENCH_MAX_DIM], c[BENCH_MAX_DIM] = {0};
+    const int dim = sc->n + sc->k;
+    memcpy(s, sc->x0, (size_t)sc->n * sizeof(double));
+    memcpy(s + sc->n, sc->y0, (size_t)sc->k * sizeof(double));
     for (long k = 0; k < n; k++) {
         if (rk4_increment(sc, (double)k * h, h, s, d))
             return 1;
         /* c carries the part of each increment that the addition rounded away */
-        for (int i = 0; i < 7; i++) {
+        for (int i = 0; i < dim; i++) {
             double a = d[i] + c[i], t = s[i] + a;
             c[i] = (s[i] - t) + a;
             s[i] = t;
@@ -94,12 +96,12 @@ static int rk4_compensated(const bench_scene *sc, double h, long n, double *s)
 static long compensated_reference(const bench_scene *sc, double T, double *s1, double *self)
 {
     long n = 100000;
-    double s2[7];
+    double s2[BENCH_MAX_DIM];
     for (;;) {
         if (rk4_compensated(sc, T / (double)n, n, s1) ||
             rk4_compensated(sc, 2.0 * T / (double)n, n / 2, s2))
             return 0;
-        *self = bench_state_error(s2, s2 + 4, s1, s1 + 4);
+        *self = bench_scene_error(sc, s2, s2 + sc->n, s1, s1 + sc->n, NULL, NULL);
         if (!(*self > 1e-14) || n >= 6400000L)
             return n;
         n *= 2;
@@ -107,21 +109,26 @@ static long compensated_reference(const bench_scene *sc, double T, double *s1, d
 }
 
 /* The model's exact solution at T from the scene's start. */
-static int exact_at(const bench_scene *sc, double T, double x[4], double y[3])
+static int exact_at(const bench_scene *sc, double T, double *x, double *y)
 {
-    return sc->exact && ch_model_reference(&sc->inst, T, x, y) == CH_OK;
+    double xx[CH_MAX_N], yy[CH_MAX_K];
+    if (!sc->exact || ch_model_reference(&sc->inst, T, xx, yy) != CH_OK)
+        return 0;
+    memcpy(x, xx, (size_t)sc->n * sizeof(double));
+    memcpy(y, yy, (size_t)sc->k * sizeof(double));
+    return 1;
 }
 
 /* The model's exact solution at T (ch_model_reference), and the compensated RK4 on the hand
  * formula when the model has one; returns the latter's agreement. */
 static double reference_exact(scene_bench *B, double T, char *text, size_t len)
 {
-    double a0 = NAN, s1[7], selfc;
+    double a0 = NAN, s1[BENCH_MAX_DIM], selfc;
     snprintf(text, len, "reference: the model's exact solution (ch_model_reference; the rigid "
                         "body's: the exact Euler top) at every T");
     long n = B->sc.hand_rhs ? compensated_reference(&B->sc, T, s1, &selfc) : 0;
     if (n) {
-        a0 = bench_state_error(s1, s1 + 4, B->ref_x, B->ref_y);
+        a0 = bench_scene_error(&B->sc, s1, s1 + B->sc.n, B->ref_x, B->ref_y, NULL, NULL);
         size_t used = strlen(text);
         snprintf(text + used, len - used,
                  "; compensated RK4 at h = %.3g (%ld steps) agrees to %.2e", T / (double)n, n,
@@ -148,7 +155,7 @@ static int reference_method(scene_bench *B, double T, double *self, char *text, 
     }
     memcpy(B->ref_x, r1.x, sizeof B->ref_x);
     memcpy(B->ref_y, r1.y, sizeof B->ref_y);
-    *self = bench_state_error(r2.x, r2.y, r1.x, r1.y);
+    *self = bench_scene_error(&B->sc, r2.x, r2.y, r1.x, r1.y, NULL, NULL);
     snprintf(text, len, "reference at T = %g: %s at h = %.4g (%ld steps; at 2h it differs by %.2e)",
              T, B->sv[p].name, h, r1.steps, *self);
     return p;
@@ -169,13 +176,13 @@ void bench_make_reference(scene_bench *B)
     int p = -1;
     B->ref_ok = 0;
     B->ref_agreement = NAN;
-    double s1[7];
+    double s1[BENCH_MAX_DIM];
     long n = 0;
     if (exact_at(&B->sc, T, B->ref_x, B->ref_y)) {
         a0 = reference_exact(B, T, text, len);
     } else if (B->sc.hand_rhs && (n = compensated_reference(&B->sc, T, s1, &self)) > 0) {
-        memcpy(B->ref_x, s1, sizeof B->ref_x);
-        memcpy(B->ref_y, s1 + 4, sizeof B->ref_y);
+        memcpy(B->ref_x, s1, (size_t)B->sc.n * sizeof(double));
+        memcpy(B->ref_y, s1 + B->sc.n, (size_t)B->sc.k * sizeof(double));
         snprintf(text, len,
                  "reference at T = %g: RK4 with compensated summation on the model's "
                  "hand-written formula, h = %.3g (%ld steps; at 2h it differs by %.2e)",
@@ -205,13 +212,13 @@ void bench_make_reference(scene_bench *B)
     }
 }
 
-int bench_reference_at(const scene_bench *B, double T, double x[4], double y[3])
+int bench_reference_at(const scene_bench *B, double T, double *x, double *y)
 {
     if (B->sc.exact && B->ref_ok)
         return exact_at(&B->sc, T, x, y);
     if (T != BENCH_T_SHORT || !B->ref_ok)
         return 0;
-    memcpy(x, B->ref_x, 4 * sizeof(double));
-    memcpy(y, B->ref_y, 3 * sizeof(double));
+    memcpy(x, B->ref_x, sizeof B->ref_x);
+    memcpy(y, B->ref_y, sizeof B->ref_y);
     return 1;
 }

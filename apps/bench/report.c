@@ -82,8 +82,12 @@ static void scene_header(FILE *f, const scene_bench *B)
     fprintf(f, "  model: %s; system %s; reference solution from the model: %s\n",
             B->sc.inst.model->name, B->sc.system->name ? B->sc.system->name : "unnamed",
             B->sc.exact ? "yes" : "no");
-    fprintf(f, "  start: energy %.17g, area %.17g, norm_error %.3g\n", B->sc.inv0[0],
-            B->sc.inv0[1], B->sc.inv0[2]);
+    fprintf(f, "  start: energy %.17g, %s %.17g, norm_error %.3g\n", B->sc.inv0[0],
+            B->sc.area_name, B->sc.inv0[1], B->sc.inv0[2]);
+    fprintf(f, "  invariants tracked: energy (relative error), %s (absolute; the \"area\" "
+               "columns), norm_error (absolute); state (n, k) = (%d, %d), x error: %s\n",
+            B->sc.area_name, B->sc.n, B->sc.k,
+            B->sc.attitude ? "attitude angle" : "relative |x - x_ref| / |x_ref|");
     fprintf(f, "  right-hand side: chetayev methods through the library's generic ch_system of "
                "the model; peers through %s%s\n",
             bench_scene_rhs_name(&B->sc),

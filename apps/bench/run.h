@@ -29,7 +29,8 @@ typedef struct bench_point {
     double cpu;     /* CPU seconds of one run, without the invariant monitor */
     double raw_cpu; /* CPU seconds of the monitored run (predicts the next one's cost) */
     bench_result r;
-    double err, att, mom;      /* final-state errors (NaN: no reference at this T) */
+    double err, att, mom; /* final-state error and its x (attitude) and y (momentum) parts
+                           * (NaN: no reference at this T) */
     double energy, area, norm; /* maximum invariant errors over the run */
     bench_drift *drift;        /* long horizons only */
 } bench_point;
@@ -73,7 +74,7 @@ typedef struct scene_bench {
     char (*skipped)[320]; /* methods left out, with why */
     char peers_line[240];
     /* reference at T_SHORT */
-    double ref_x[4], ref_y[3];
+    double ref_x[BENCH_MAX_N], ref_y[BENCH_MAX_K];
     int ref_ok;
     double ref_agreement;
     char ref_text[600];
@@ -134,7 +135,7 @@ void bench_make_reference(scene_bench *B);
 
 /* The reference state at T, when one exists (returns 1): the model's exact solution at any T,
  * the computed reference at T_SHORT. */
-int bench_reference_at(const scene_bench *B, double T, double x[4], double y[3]);
+int bench_reference_at(const scene_bench *B, double T, double *x, double *y);
 
 /* ---- sweeps.c, drift.c: the sweeps ---------------------------------------------------------- */
 

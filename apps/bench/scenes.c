@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "metrics.h"
 #include "scenes.h"
 
 #define MAX_INVARIANTS 32
@@ -29,7 +30,21 @@ int bench_scene_rhs(const bench_scene *sc, double t, const double *s, double *ds
     }
     if (sc->hand_rhs)
         return ch_model_hand_rhs(&sc->inst, t, s, ds) != CH_OK;
-    return ch_system_rhs(sc->system, t, s, s + 4, ds, ds + 4) != CH_OK;
+    return ch_system_rhs(sc->system, t, s, s + sc->n, ds, ds + sc->n) != CH_OK;
+}
+
+double bench_scene_error(const bench_scene *sc, const double *x, const double *y,
+                         const double *xr, const double *yr, double *xe, double *ye)
+{
+    double a = sc->attitude ? bench_attitude_error(x, xr) : bench_vector_error(sc->n, x, xr);
+    double m = bench_vector_error(sc->k, y, yr);
+    if (xe)
+        *xe = a;
+    if (ye)
+        *ye = m;
+    if (isnan(a) || isnan(m))
+        return NAN;
+    return a > m ? a : m;
 }
 
 const char *bench_scene_rhs_name(const bench_scene *sc)
@@ -47,16 +62,15 @@ const char *bench_scene_rhs_name(const bench_scene *sc)
  * formula gives the descriptor's hand-written right-hand side at the start. */
 static int fused_applies(bench_scene *sc)
 {
-    const ch_model *rigid = ch_model_find("rigid_body");
-    if (!rigid || sc->inst.model != rigid || !sc->hand_rhs)
+    if (!sc->attitude || !sc->hand_rhs)
         return 0;
     /* the rigid body's system carries its model as its context */
     const ch_rigid_body *rb = sc->system->ctx;
     if (bench_body_from_model(rb, &sc->body))
         return 0;
     double s[7], a[7], b[7];
-    memcpy(s, sc->x0, sizeof sc->x0);
-    memcpy(s + 4, sc->y0, sizeof sc->y0);
+    memcpy(s, sc->x0, 4 * sizeof(double));
+    memcpy(s + 4, sc->y0, 3 * sizeof(double));
     bench_rhs(&sc->body, s, a);
     if (ch_model_hand_rhs(&sc->inst, 0.0, s, b))
         return 0;
@@ -71,28 +85,39 @@ static int fused_applies(bench_scene *sc)
 static int scene_finish(bench_scene *sc, char *msg, size_t len)
 {
     const ch_system *sys = sc->system = sc->inst.system;
-    if (sys->n != 4 || sys->k != 3) {
-        snprintf(msg, len,
-                 "%s: model %s has states of (n, k) = (%d, %d); the bench runs (4, 3) only",
-                 sc->name, sc->inst.model->name, sys->n, sys->k);
+    if (sys->n > BENCH_MAX_N || sys->k > BENCH_MAX_K) {
+        snprintf(msg, len, "%s: model %s has states of (n, k) = (%d, %d); the bench runs n <= %d, "
+                           "k <= %d",
+                 sc->name, sc->inst.model->name, sys->n, sys->k, BENCH_MAX_N, BENCH_MAX_K);
         return -1;
     }
+    sc->n = sys->n;
+    sc->k = sys->k;
+    /* the rigid body's x is its attitude: the fused kernels and the attitude error are its */
+    const ch_model *rigid = ch_model_find("rigid_body");
+    sc->attitude = rigid && sc->inst.model == rigid && sc->n == 4 && sc->k == 3;
     if (sys->n_invariants > MAX_INVARIANTS) {
         snprintf(msg, len, "%s: %d invariants, more than the %d the bench reads", sc->name,
                  sys->n_invariants, MAX_INVARIANTS);
         return -1;
     }
-    memcpy(sc->x0, sc->inst.x0, sizeof sc->x0);
-    memcpy(sc->y0, sc->inst.y0, sizeof sc->y0);
-    double x[4], y[3], s[7], ds[7];
+    memcpy(sc->x0, sc->inst.x0, (size_t)sc->n * sizeof(double));
+    memcpy(sc->y0, sc->inst.y0, (size_t)sc->k * sizeof(double));
+    double x[CH_MAX_N], y[CH_MAX_K], s[BENCH_MAX_DIM], ds[BENCH_MAX_DIM];
     sc->exact = ch_model_reference(&sc->inst, 1.0, x, y) == CH_OK;
-    memcpy(s, sc->x0, sizeof sc->x0);
-    memcpy(s + 4, sc->y0, sizeof sc->y0);
+    memcpy(s, sc->x0, (size_t)sc->n * sizeof(double));
+    memcpy(s + sc->n, sc->y0, (size_t)sc->k * sizeof(double));
     sc->hand_rhs = ch_model_hand_rhs(&sc->inst, 0.0, s, ds) == CH_OK;
     sc->hand_ok = fused_applies(sc);
     sc->ie = invariant_index(sys, "energy");
     sc->ia = invariant_index(sys, "area");
     sc->in = invariant_index(sys, "norm_error");
+    for (int i = 0; i < sys->n_invariants && sc->ia < 0; i++)
+        if (i != sc->ie && i != sc->in)
+            sc->ia = i;
+    sc->area_name = sc->ia >= 0 && sys->invariant_names && sys->invariant_names[sc->ia]
+                        ? sys->invariant_names[sc->ia]
+                        : "-";
     double v[MAX_INVARIANTS];
     if (ch_system_invariants(sys, 0.0, sc->x0, sc->y0, v)) {
         snprintf(msg, len, "%s: the invariants callback failed", sc->name);

@@ -8,15 +8,24 @@
 #include "chetayev/model.h"
 #include "heavy_top.h"
 
+/* Largest state the bench runs: x of n <= BENCH_MAX_N, y of k <= BENCH_MAX_K values. */
+#define BENCH_MAX_N 8
+#define BENCH_MAX_K 8
+#define BENCH_MAX_DIM (BENCH_MAX_N + BENCH_MAX_K)
+
 /* A scene: the model instance built from its scene text through the model descriptor (the one
  * path from a scene to a system that `chetayev run` and `check` take too), its start, and what
- * the descriptor says the bench may use for it. The bench runs (n, k) = (4, 3) states. */
+ * the descriptor says the bench may use for it. */
 typedef struct bench_scene {
     char name[64];
     char title[200];
     ch_model_instance inst;  /* owned: its system is what every chetayev method runs on */
     const ch_system *system; /* inst.system */
-    double x0[4], y0[3];
+    int n, k; /* the system's x and y sizes */
+    double x0[BENCH_MAX_N], y0[BENCH_MAX_K];
+    /* x is the rigid body's attitude quaternion: its error is the rotation angle between
+     * attitudes (bench_attitude_error), else the relative error |x - x_ref| / |x_ref| */
+    int attitude;
     int exact;    /* the descriptor has a reference solution for this instance */
     int hand_rhs; /* the descriptor has a hand-written right-hand side for it */
     /* The fused kernels and the bench's copy of the hand formula (heavy_top.h) apply: the model is
@@ -24,7 +33,11 @@ typedef struct bench_scene {
      * with theirs at the start. */
     int hand_ok;
     bench_body body; /* valid when hand_ok */
-    int ie, ia, in;  /* indices of energy, area, norm_error among the invariants, or -1 */
+    /* indices of the three invariants the monitor tracks, or -1: energy (relative error),
+     * a second one (absolute: "area" when the model has it, else its first other invariant, e.g.
+     * the pendulum's vertical_momentum) and norm_error (absolute) */
+    int ie, ia, in;
+    const char *area_name; /* the second invariant's name ("-" when none) */
     double inv0[3];  /* their initial values (NaN when absent) */
 } bench_scene;
 
@@ -32,6 +45,11 @@ typedef struct bench_scene {
  * formula when hand_ok, else the descriptor's hand-written one, else ch_system_rhs of the
  * scene's system. Returns 0, non-zero on failure. */
 int bench_scene_rhs(const bench_scene *sc, double t, const double *s, double *ds);
+
+/* The final-state error of (x, y) against (xr, yr): the larger of the x error (*xe: attitude angle
+ * or relative error, see `attitude`) and the relative y error (*ye); NaN when either is. */
+double bench_scene_error(const bench_scene *sc, const double *x, const double *y,
+                         const double *xr, const double *yr, double *xe, double *ye);
 
 /* Which of the three bench_scene_rhs uses, in words. */
 const char *bench_scene_rhs_name(const bench_scene *sc);
@@ -49,7 +67,7 @@ typedef struct bench_result {
     long steps;
     unsigned long evals;     /* evaluations of H* (its gradient: a right-hand side) */
     unsigned long exp_evals; /* exp actions or exact piece flows (chetayev methods) */
-    double x[4], y[3];
+    double x[BENCH_MAX_N], y[BENCH_MAX_K];
 } bench_result;
 
 typedef enum bench_kind { BENCH_CHETAYEV = 0, BENCH_PEER = 1, BENCH_FUSED = 2 } bench_kind;

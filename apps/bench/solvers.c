@@ -59,9 +59,11 @@ int bench_solvers_make(scene_bench *B, int vlong)
     if (!B->sc.hand_ok)
         snprintf(B->skipped[B->nskipped++], sizeof B->skipped[0],
                  "fused kernels: written for the rigid body with gravity as its only effect; this "
-                 "scene's model is %.40s, %.60s",
+                 "scene's model is %.40s%s",
                  B->sc.inst.model->name,
-                 B->sc.hand_rhs ? "which its hand formula does not match" : "with other effects");
+                 !B->sc.attitude   ? ""
+                 : B->sc.hand_rhs ? ", whose hand formula differs from theirs"
+                                  : ", with effects beyond gravity");
     B->cost = calloc((size_t)B->nsolvers + 1, sizeof *B->cost);
     B->shortw = series(B->nsolvers);
     if (B->run_long)
