@@ -23,7 +23,7 @@ ldd "$prog" >"$tmp/ldd.txt"
 check "ldd runs on chetayev" test -s "$tmp/ldd.txt"
 check "chetayev links no peer library" bash -c "! grep -E '$peer_libs' '$tmp/ldd.txt'"
 # the check above can fail: the benchmark program links the peers when CMake found them
-if grep -q 'CH_HAVE_GSL\|CH_HAVE_SUNDIALS' "$build/CMakeFiles/chetayev_bench_lib.dir/flags.make" \
+if grep -q 'CH_HAVE_GSL\|CH_HAVE_SUNDIALS' "$build/CMakeFiles/chetayev_bench.dir/flags.make" \
     2>/dev/null; then
     check "chetayev-bench links the peers" bash -c "ldd '$bench' | grep -qE '$peer_libs'"
 fi

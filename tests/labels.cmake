@@ -3,6 +3,7 @@ set_tests_properties(test_checker_fail PROPERTIES WILL_FAIL TRUE)
 set_tests_properties(test_splitting_long_axes test_splitting_long_exact PROPERTIES LABELS "long")
 # The bench's parts are unit-tested from its library (apps/bench/bench.cmake).
 if(TARGET test_bench)
+  target_sources(test_bench PRIVATE ${PROJECT_SOURCE_DIR}/apps/bench/peers.c)
   target_link_libraries(test_bench PRIVATE chetayev_bench_lib)
 endif()
 # `chetayev bench --smoke`: every method gives finite figures and its order's slope, and the run

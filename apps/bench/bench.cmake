@@ -1,15 +1,17 @@
 # The benchmark program chetayev-bench (apps/bench/), which `chetayev bench` runs. It is the only
 # program linking the peers (GSL, SUNDIALS), so `chetayev run` needs neither at run time. The
-# code is a static library too, so that tests/test_bench.c can reach its parts. Included by the
-# top CMakeLists.txt after chetayev_cli exists.
+# rest of its code is a static library, so that tests/test_bench.c can reach its parts (with
+# peers.c compiled without the peers). Included by the top CMakeLists.txt after chetayev_cli.
 file(GLOB CH_BENCH_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/bench/*.c)
-list(REMOVE_ITEM CH_BENCH_SOURCES ${PROJECT_SOURCE_DIR}/apps/bench/main.c)
+list(REMOVE_ITEM CH_BENCH_SOURCES ${PROJECT_SOURCE_DIR}/apps/bench/main.c
+     ${PROJECT_SOURCE_DIR}/apps/bench/peers.c)
 add_library(chetayev_bench_lib STATIC ${CH_BENCH_SOURCES})
 target_include_directories(chetayev_bench_lib PUBLIC ${PROJECT_SOURCE_DIR}/apps/bench)
 target_compile_options(chetayev_bench_lib PRIVATE ${CH_WARNINGS})
 target_link_libraries(chetayev_bench_lib PUBLIC chetayev::chetayev)
 
-add_executable(chetayev_bench ${PROJECT_SOURCE_DIR}/apps/bench/main.c)
+add_executable(chetayev_bench ${PROJECT_SOURCE_DIR}/apps/bench/main.c
+               ${PROJECT_SOURCE_DIR}/apps/bench/peers.c)
 set_target_properties(chetayev_bench PROPERTIES OUTPUT_NAME chetayev-bench)
 target_compile_options(chetayev_bench PRIVATE ${CH_WARNINGS})
 target_link_libraries(chetayev_bench PRIVATE chetayev_bench_lib)

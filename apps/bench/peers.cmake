@@ -1,5 +1,5 @@
 # Peers of `chetayev bench`, each compiled in only when found (Debian: libgsl-dev,
-# libsundials-dev). Included by bench.cmake after chetayev_bench_lib exists.
+# libsundials-dev). Included by bench.cmake after chetayev_bench exists.
 if(NOT CHETAYEV_BENCH)
   message(STATUS "chetayev bench: peers disabled (CHETAYEV_BENCH=OFF)")
   return()
@@ -7,8 +7,8 @@ endif()
 
 pkg_check_modules(GSL QUIET IMPORTED_TARGET gsl)
 if(GSL_FOUND)
-  target_compile_definitions(chetayev_bench_lib PRIVATE CH_HAVE_GSL)
-  target_link_libraries(chetayev_bench_lib PRIVATE PkgConfig::GSL)
+  target_compile_definitions(chetayev_bench PRIVATE CH_HAVE_GSL)
+  target_link_libraries(chetayev_bench PRIVATE PkgConfig::GSL)
   message(STATUS "chetayev bench: GSL ${GSL_VERSION} peers (rk4, rk8pd)")
 else()
   message(STATUS "chetayev bench: GSL not found, its peers are left out")
@@ -27,9 +27,9 @@ if(CH_SUNDIALS_INCLUDE_DIR AND EXISTS ${CH_SUNDIALS_INCLUDE_DIR}/sundials/sundia
 endif()
 if(CH_SUNDIALS_ARKODE AND CH_SUNDIALS_CVODE AND CH_SUNDIALS_NVECSERIAL AND CH_SUNDIALS_VERSION
    AND CH_SUNDIALS_VERSION VERSION_GREATER_EQUAL 6.0)
-  target_compile_definitions(chetayev_bench_lib PRIVATE CH_HAVE_SUNDIALS)
-  target_include_directories(chetayev_bench_lib SYSTEM PRIVATE ${CH_SUNDIALS_INCLUDE_DIR})
-  target_link_libraries(chetayev_bench_lib PRIVATE ${CH_SUNDIALS_ARKODE} ${CH_SUNDIALS_CVODE}
+  target_compile_definitions(chetayev_bench PRIVATE CH_HAVE_SUNDIALS)
+  target_include_directories(chetayev_bench SYSTEM PRIVATE ${CH_SUNDIALS_INCLUDE_DIR})
+  target_link_libraries(chetayev_bench PRIVATE ${CH_SUNDIALS_ARKODE} ${CH_SUNDIALS_CVODE}
                         ${CH_SUNDIALS_NVECSERIAL})
   message(STATUS "chetayev bench: SUNDIALS ${CH_SUNDIALS_VERSION} peers (ARKODE ERK, CVODE)")
 else()
