@@ -264,7 +264,8 @@ void bench_fastest_per_goal(FILE *f, const scene_bench *B)
         fprintf(f, "%s (%s) %s = %.3g, %s", B->sv[s].name, bench_kind_names[B->sv[s].kind],
                 bench_param_name(&B->sv[s]), ps->param, bench_fmt_time(ps->cpu, t, sizeof t));
         if (c >= 0 && c != s)
-            fprintf(f, "; fastest chetayev: %s h = %.3g, %s", B->sv[c].name,
+            fprintf(f, "; fastest chetayev: %s %s = %.3g, %s", B->sv[c].name,
+                    bench_param_name(&B->sv[c]),
                     g[i].W[c].p[pc].param, bench_fmt_time(g[i].W[c].p[pc].cpu, t, sizeof t));
         fprintf(f, "\n");
     }
