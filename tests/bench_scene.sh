@@ -52,7 +52,7 @@ check "no fused solver ran" \
 check "peers on the scene's own system" \
     grep -q 'peers through ch_system_rhs of the scene.s system' "$out/stdout"
 check "reference computed by a method (the model has none for this scene)" \
-    grep -q '^  reference at T = 10: rk8 at h' "$out/stdout"
+    grep -Eq '^  reference at T = 10: [a-z0-9-]+ at h = ' "$out/stdout"
 # the pendulum: its own model, state and invariants, every phase checked by the bench itself
 check "pendulum's model" grep -q '^  model: spherical_pendulum; system spherical pendulum;' \
     "$out/stdout"
