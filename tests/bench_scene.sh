@@ -67,4 +67,10 @@ check "pendulum: rk8 at its order" grep -q '^check spherical_pendulum rk8: order
     "$out/stdout"
 check "pendulum: peers on the model's hand-written right-hand side" \
     grep -q "peers through the model's hand-written right-hand side" "$out/stdout"
+# a bad scene is refused before anything runs, at file:line: [section] key (the descriptor's
+# message)
+printf '[body]\ninertia = 1 2\n' >"$out/bad.ini"
+"$prog" bench --smoke --no-builtin --out "$out/bad" "$out/bad.ini" >/dev/null 2>"$out/bad.err"
+check "bad scene: exit 1" test $? -eq 1
+check "bad scene: file:line: [body] inertia" grep -q "bad.ini:2: \[body\] inertia: " "$out/bad.err"
 exit $fail

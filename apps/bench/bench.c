@@ -121,10 +121,12 @@ static int parse(int argc, char **argv, bench_config *cfg, const char **files, i
         return 2;
     }
     if (cfg->smoke) {
-        /* enough for the slope fit, which stops 100x above the reference's agreement */
-        cfg->short_cap = 0.1;
-        cfg->short_budget = 0.3;
-        cfg->short_steps = 100000L;
+        /* enough for the slope fit, which stops 100x above the reference's agreement; bounded
+         * by steps, not CPU seconds, so that the sweeps (and the order checks on them) are the
+         * same on a slow build (sanitizers, valgrind) or a loaded machine */
+        cfg->short_cap = INFINITY;
+        cfg->short_budget = INFINITY;
+        cfg->short_steps = 20000L;
         cfg->short_stop = 1e-11;
     }
     if (cfg->vlong) {

@@ -70,9 +70,12 @@ static int check_slope(const scene_bench *B, int si, double floor, FILE *f)
      * factor sqrt(2) between h = 0.5 and 0.25) */
     int verdict = bench_order_ok(S->n, h, e, floor, 0.3, 4, sv->order, &slope, &used);
     if (verdict < 0) {
-        fprintf(f, "check %s %s: order %d: fewer than 3 errors in (%.1e, 0.3): no slope (errors "
-                   "at round-off)\n",
-                sc->name, sv->name, sv->order, floor);
+        int low = 0;
+        for (int i = 0; i < S->n; i++)
+            low += e[i] <= floor;
+        fprintf(f, "check %s %s: order %d: fewer than 3 errors in (%.1e, 0.3): no slope (%s)\n",
+                sc->name, sv->name, sv->order, floor,
+                low ? "errors at round-off" : "errors above 0.3 at every step swept");
         return 0;
     }
     if (!verdict) {
