@@ -23,7 +23,7 @@ static void usage(FILE *f)
             "                  in full: what it preserves, what it needs, its reference\n"
             "  check SCENE     build a scene's model, self-check it, list its effects and\n"
             "                  which invariants it keeps\n"
-            "  bench [SCENE...] [--long] [--smoke] [--out DIR]\n"
+            "  bench [SCENE...] [--long] [--smoke] [--out DIR] [--progress S] [--no-builtin]\n"
             "                  work-precision and invariant drift of every method and the peers\n"
             "  --help          this text\n"
             "  --version       the version\n");
