@@ -431,6 +431,47 @@ static void test_solver_list_takes_every_method(void **state)
     bench_scene_free(B);
 }
 
+/* The T = 1e6 candidates of --long (drift.c) without running one: a solver whose T = 1e4 runs
+ * all missed the goal is not a candidate and says so; one whose predicted T = 1e6 cost (its
+ * T = 1e4 run times 100) is over the cap is skipped with its prediction; peers are a group of
+ * their own (energy alone). */
+static void test_vlong_candidates(void **state)
+{
+    (void)state;
+    scene_bench *B = calloc(1, sizeof *B);
+    assert_non_null(B);
+    char msg[400];
+    assert_int_equal(bench_scene_heavy_top(&B->sc, msg, sizeof msg), 0);
+    B->run_long = 1;
+    assert_int_equal(bench_solvers_make(B, 1), 0);
+    const int kept = bench_find_solver(B, "split-axes-kahanli8");
+    const int missed = bench_find_solver(B, "rk4");
+    assert_true(kept >= 0 && missed >= 0);
+    bench_config cfg = {0};
+    cfg.vlong = 1;
+    cfg.vlong_cap = 200.0;
+    /* a T = 1e4 run keeping energy and constraints, 3 s: 300 s predicted at T = 1e6 */
+    bench_point *p = &B->longw[kept].p[B->longw[kept].n++];
+    p->param = 0.2;
+    p->cpu = p->raw_cpu = 3.0;
+    p->energy = 1e-11;
+    p->area = p->norm = 1e-13;
+    /* one keeping the energy only by a factor 2: not the goal with constraints */
+    p = &B->longw[missed].p[B->longw[missed].n++];
+    p->param = 0.01;
+    p->cpu = p->raw_cpu = 0.01;
+    p->energy = 5e-11;
+    p->area = p->norm = 1e-9;
+    assert_int_equal(bench_vlong_group(B, BENCH_CHETAYEV, 1, &cfg), 0);
+    assert_string_equal(B->vlongw[kept].stop, "predicted 300 s > cap 200 s");
+    assert_int_equal(B->vlongw[kept].n, 0);
+    assert_string_equal(B->vlongw[missed].stop,
+                        "no T = 1e4 run kept energy <= 1e-10 with area, norm <= 1e-12");
+    assert_int_equal(B->vlongw[missed].n, 0);
+    assert_true(B->vlongw[kept].T == BENCH_T_VLONG);
+    bench_scene_free(B);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -452,6 +493,7 @@ int main(void)
         cmocka_unit_test(test_csv_reader_is_strict),
         cmocka_unit_test(test_csv_text_round_trip),
         cmocka_unit_test(test_solver_list_takes_every_method),
+        cmocka_unit_test(test_vlong_candidates),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -9,6 +9,7 @@
 #include <time.h>
 
 static struct {
+    int started; /* nothing is written before bench_progress_start */
     double every, start, last;
     const char *scene, *phase, *unit;
     int units, index, runs;
@@ -75,12 +76,13 @@ static void line(double now, int final)
 static void maybe(void)
 {
     double now = wall();
-    if (P.phase && now - P.last >= P.every)
+    if (P.started && P.phase && now - P.last >= P.every)
         line(now, 0);
 }
 
 void bench_progress_start(double every)
 {
+    P.started = 1;
     P.every = every > 0.0 ? every : 0.0;
     P.start = P.last = wall();
     P.phase = NULL;
@@ -125,7 +127,7 @@ void bench_progress_tick(double t, double T)
 void bench_progress_end(void)
 {
     double now = wall();
-    if (P.phase && now - P.phase_start >= P.every)
+    if (P.started && P.phase && now - P.phase_start >= P.every)
         line(now, 1);
     P.phase = NULL;
 }

@@ -4,7 +4,8 @@
 #ifndef CH_BENCH_PROGRESS_H
 #define CH_BENCH_PROGRESS_H
 
-/* Starts the clock; every <= 0 writes a line at every event (tests). */
+/* Starts the clock; every <= 0 writes a line at every event (tests). Before it is called the
+ * other functions write nothing (the bench's parts run quietly in unit tests). */
 void bench_progress_start(double every);
 
 /* A new phase of a scene over `units` solvers or candidate runs. */
