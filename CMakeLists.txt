@@ -62,19 +62,18 @@ add_library(chetayev::chetayev ALIAS chetayev_static)
 add_library(chetayev::chetayev_shared ALIAS chetayev_shared)
 
 # The command-line program.
-file(GLOB CH_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/cli/*.c
-     ${PROJECT_SOURCE_DIR}/apps/bench/*.c)
+file(GLOB CH_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/cli/*.c)
 add_executable(chetayev_cli ${CH_CLI_SOURCES})
 set_target_properties(chetayev_cli PROPERTIES OUTPUT_NAME chetayev)
 target_include_directories(chetayev_cli PRIVATE ${CH_PRIVATE_INCLUDE_DIRS}
-                           ${PROJECT_SOURCE_DIR}/apps/cli ${PROJECT_SOURCE_DIR}/apps/bench)
+                           ${PROJECT_SOURCE_DIR}/apps/cli)
 target_compile_options(chetayev_cli PRIVATE ${CH_WARNINGS})
 target_link_libraries(chetayev_cli PRIVATE chetayev::chetayev)
 # The installed program finds scenes by name under share/chetayev/scenes, from its own place.
 file(RELATIVE_PATH CH_BIN_TO_SCENES ${CMAKE_INSTALL_FULL_BINDIR}
      ${CMAKE_INSTALL_FULL_DATADIR}/chetayev/scenes)
 target_compile_definitions(chetayev_cli PRIVATE CH_BIN_TO_SCENES="${CH_BIN_TO_SCENES}")
-include(apps/bench/peers.cmake OPTIONAL)
+include(apps/bench/bench.cmake)
 
 # Sweeps and sections (apps/cli/sweep*.c, section.c): OpenMP threads over the cells, and MPI
 # ranks when Open MPI is found (CHETAYEV_MPI=OFF leaves it out). Only the program links them:
@@ -131,7 +130,8 @@ endif()
 
 # The main job of `cmake --workflow --preset run`: the program on its built-in default.
 add_custom_target(main-job COMMAND chetayev_cli bench --out ${CMAKE_BINARY_DIR}/bench-out
-                  DEPENDS chetayev_cli USES_TERMINAL COMMENT "chetayev bench (built-in scenes)")
+                  DEPENDS chetayev_cli chetayev_bench USES_TERMINAL
+                  COMMENT "chetayev bench (built-in scenes)")
 
 # The sweep end to end (tests/sweep.sh), with mpirun when MPI is built in; test_ensemble runs
 # its members on OpenMP threads.
