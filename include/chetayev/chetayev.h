@@ -13,5 +13,9 @@
 #include "chetayev/system.h"
 #include "chetayev/elliptic.h"
 #include "chetayev/pieces.h"
+#include "chetayev/hamel.h"
+#include "chetayev/chaplygin_sleigh.h"
+#include "chetayev/rolling_disk.h"
+#include "chetayev/appell_hamel.h"
 
 #endif

@@ -24,7 +24,8 @@ typedef enum ch_status {
     CH_ENOCONV = -12,      /* an implicit solve did not converge */
     CH_EUNSUPPORTED = -13, /* the method needs a capability the system does not declare */
     CH_EIO = -14,          /* a file could not be opened, read or written */
-    CH_EINVAL = -15        /* any other invalid argument (message says which) */
+    CH_EINVAL = -15,       /* any other invalid argument (message says which) */
+    CH_ESINGULAR = -16     /* a linear system of the equations of motion is singular there */
 } ch_status;
 
 /* A short constant English description of a status, never NULL. */

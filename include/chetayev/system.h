@@ -112,6 +112,11 @@ typedef struct ch_system {
     int n_invariants;
     const char *const *invariant_names;
     int (*invariants)(void *ctx, double t, const double *x, const double *y, double *values);
+    /* Non-holonomic (Hamel) systems: the full basis of N >= k quasi-velocities with the
+     * constraints eta_j = 0 for j >= k (include/chetayev/hamel.h). NULL: a holonomic system.
+     * With it, structure_constants and structure stay NULL (the structure is over all N),
+     * and operators may be NULL (operators that depend on eta cannot be given without it). */
+    const struct ch_hamel *hamel;
 } ch_system;
 
 /* Checks that a system description is complete and its dimensions are in range. */
@@ -137,6 +142,11 @@ typedef struct ch_check_report {
     double exp_action; /* |exp_action(xi) x - flow of xi.X for unit time| (RK4, 2000 steps) */
     double operator_action; /* |operator_action(eta) - F eta| (-1: no operator action) */
     double scale;      /* typical size of the compared quantities, for relative reading */
+    /* Non-holonomic systems only (-1 otherwise; commutator is then over all N operators): */
+    double free_operators;      /* |operators - the first k columns of hamel->operators| */
+    double constrained_momenta; /* |y_r - dL* /d eta_r| on the constraint, r < N */
+    double chetayev;            /* |df_j/dxdot_i X_s x_i|, j >= k, s < k: condition (3.21) */
+    double quasi_inverse;       /* |f(t, x, F(t, x, eta)) - eta| and |(df/dxdot) F - I| */
 } ch_check_report;
 
 /* Numerical self-check of a system at the state (t, x, y), and along the perturbed states

@@ -23,6 +23,7 @@ const char *ch_status_string(int status)
     case CH_EUNSUPPORTED: return "method not supported for this system";
     case CH_EIO: return "file could not be read or written";
     case CH_EINVAL: return "invalid argument";
+    case CH_ESINGULAR: return "singular linear system in the equations of motion";
     default: return "unknown status";
     }
 }

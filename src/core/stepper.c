@@ -34,6 +34,16 @@ ch_status ch_method_supports(const ch_method *m, const ch_system *sys, ch_error 
     if (!m || !sys)
         return ch_error_set(err, CH_ENULL, "method or system is NULL");
     const char *sname = sys->name ? sys->name : "the system";
+    /* A non-holonomic system has no Lie-algebra action of its free operators and no exact
+     * flows: methods built on them would lose order without a word (issue 12). */
+    const unsigned group_needs =
+        CH_NEED_EXP_ACTION | CH_NEED_CONSTANT_STRUCTURE | CH_NEED_MECHANICAL | CH_NEED_PIECES;
+    if (sys->hamel && (m->needs & group_needs))
+        return ch_error_set(err, CH_EUNSUPPORTED,
+                            "%s relies on a Lie-algebra action or exact flows of the free "
+                            "operators; %s is non-holonomic (its free operators do not close), "
+                            "use an explicit Runge-Kutta method, rk8 or gauss",
+                            m->name, sname);
     if ((m->needs & CH_NEED_EXP_ACTION) && !sys->exp_action)
         return ch_error_set(err, CH_EUNSUPPORTED, "%s needs an exp action, which %s lacks",
                             m->name, sname);
@@ -124,7 +134,10 @@ ch_status ch_stepper_rhs(ch_stepper *s, double t, const double *x, const double 
                                dx, dy, s->F, s->F0, s->eta, s->XH, s->Q, s->c, s->c0,
                                &s->counters.hamiltonian_evals);
     if (st)
-        return ch_stepper_fail(s, st, "a system callback failed at t = %.17g", t);
+        return ch_stepper_fail(s, st, "%s at t = %.17g",
+                               st == CH_ECALLBACK ? "a system callback failed"
+                                                  : ch_status_string(st),
+                               t);
     return CH_OK;
 }
 

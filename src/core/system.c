@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "chetayev/algebra.h"
+#include "chetayev/hamel.h"
 #include "internal.h"
 
 int ch_all_finite(int n, const double *v)
@@ -24,11 +25,11 @@ ch_status ch_system_validate(const ch_system *sys, ch_error *err)
         return ch_error_set(err, CH_EDIM, "system n = %d out of range 1..%d", sys->n, CH_MAX_N);
     if (sys->k < 1 || sys->k > CH_MAX_K)
         return ch_error_set(err, CH_EDIM, "system k = %d out of range 1..%d", sys->k, CH_MAX_K);
-    if (!sys->operators)
+    if (!sys->operators && !sys->hamel)
         return ch_error_set(err, CH_ENULL, "system has no operators callback");
     if (!sys->hamiltonian)
         return ch_error_set(err, CH_ENULL, "system has no hamiltonian callback");
-    if (!sys->structure_constants && !sys->structure)
+    if (!sys->structure_constants && !sys->structure && !sys->hamel)
         return ch_error_set(err, CH_ENULL,
                             "system has neither structure_constants nor a structure callback");
     if (sys->structure_constants && sys->structure)
@@ -59,7 +60,7 @@ ch_status ch_system_validate(const ch_system *sys, ch_error *err)
     if (sys->n_invariants < 0 || (sys->n_invariants > 0 && !sys->invariants))
         return ch_error_set(err, CH_EDIM, "n_invariants = %d without an invariants callback",
                             sys->n_invariants);
-    return CH_OK;
+    return ch_hamel_validate(sys, err);
 }
 
 ch_status ch_sparse_structure_build(ch_sparse_structure *sp, int k, const double *c)
@@ -209,6 +210,11 @@ ch_status ch_rhs_eval(const ch_system *sys, const ch_sparse_structure *sparse, d
                       double *F0, double *eta, double *XH, double *Q, double *c, double *c0,
                       unsigned long *hamiltonian_evals)
 {
+    if (sys->hamel) {
+        if (hamiltonian_evals)
+            ++*hamiltonian_evals;
+        return ch_hamel_rhs(sys, t, x, y, dx, dy);
+    }
     if (sys->n == 4 && sys->k == 3)
         return rhs_body(sys, sparse, 4, 3, t, x, y, dx, dy, F, F0, eta, XH, Q, c, c0,
                         hamiltonian_evals);
@@ -294,6 +300,8 @@ ch_status ch_poisson_bracket(const ch_system *sys, double t, const double *x, co
         return st;
     if (!x || !y || !fx || !fy || !gx || !gy || !out)
         return CH_ENULL;
+    if (sys->hamel)
+        return CH_EUNSUPPORTED; /* the almost-Poisson bracket is not provided */
     eval_scratch *w = ch_alloc(sizeof *w);
     if (!w)
         return CH_ENOMEM;
@@ -516,6 +524,10 @@ ch_status ch_system_check(const ch_system *sys, double t, const double *x, const
         return ch_error_set(err, CH_ENULL, "x, y or report is NULL");
     if (!ch_all_finite(sys->n, x) || !ch_all_finite(sys->k, y) || !isfinite(t))
         return ch_error_set(err, CH_ENONFINITE, "check state is not finite");
+    if (sys->hamel)
+        return ch_hamel_check(sys, t, x, y, report, err);
+    report->free_operators = report->constrained_momenta = -1.0;
+    report->chetayev = report->quasi_inverse = -1.0;
     report->commutator = report->eta = report->XH = 0.0;
     report->commutator_0 = sys->time_operator ? 0.0 : -1.0;
     report->exp_action = sys->exp_action ? 0.0 : -1.0;
