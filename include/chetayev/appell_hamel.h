@@ -1,9 +1,10 @@
 /* The Appell-Hamel particle as a non-holonomic Chetayev system with a constraint non-linear in
  * the velocities (Rumyantsev 1998, sec. 3, eqs. 3.17, 3.19, 3.21; Appell 1911, Hamel 1949):
  * q = (x, y, z), eta_1 = x', eta_2 = y', eta_3 = z' - a sqrt(x'^2 + y'^2) = 0, gravity along -z.
- * The equations are smooth only while the horizontal speed u = |(x', y')| is positive: at
- * u = 0 the callbacks fail (CH_ECALLBACK), never a NaN; ch_appell_hamel_stop_time gives the
- * time u reaches 0. */
+ * The equations are smooth only while the horizontal speed u = |(x', y')| is positive: the
+ * callbacks fail (CH_ECALLBACK, never a NaN) at u = 0 and at a horizontal velocity turned
+ * against the start's, i.e. on a step that crosses the stop; ch_appell_hamel_stop_time gives
+ * the time u reaches 0. */
 #ifndef CHETAYEV_APPELL_HAMEL_H
 #define CHETAYEV_APPELL_HAMEL_H
 
@@ -21,6 +22,7 @@ enum { CH_AH_ENERGY = 0, CH_AH_CONSTRAINT = 1, CH_AH_N_INVARIANTS = 2 };
  * do not copy after ch_appell_hamel_init. */
 typedef struct ch_appell_hamel {
     double mass, slope, gravity;
+    double direction[2]; /* of the start's horizontal velocity (0, 0: any) */
     ch_hamel hamel;
     ch_system system;
 } ch_appell_hamel;
@@ -29,9 +31,10 @@ typedef struct ch_appell_hamel {
 ch_status ch_appell_hamel_init(ch_appell_hamel *p, double mass, double slope, double gravity,
                                ch_error *err);
 
-/* x = (x, y, z), y = m (1 + a^2) (vx, vy). */
-void ch_appell_hamel_state(const ch_appell_hamel *p, const double position[3], double vx,
-                           double vy, double *x, double *y);
+/* x = (x, y, z), y = m (1 + a^2) (vx, vy); records (vx, vy)'s direction, against which the
+ * callbacks fail (the motion has passed its stop). */
+void ch_appell_hamel_state(ch_appell_hamel *p, const double position[3], double vx, double vy,
+                           double *x, double *y);
 
 /* The horizontal velocity (vx, vy) of a state. */
 void ch_appell_hamel_velocity(const ch_appell_hamel *p, const double *y, double *vx,

@@ -18,11 +18,18 @@
 
 static const char *const ah_invariant_names[CH_AH_N_INVARIANTS] = {"energy", "constraint"};
 
-/* The horizontal speed, or 0 where the constraint is not smooth (callers fail there). */
-static double horizontal_speed(const double *eta)
+/* The horizontal speed, or 0 where the constraint is not smooth (callers fail there): at
+ * u = 0, and once the horizontal velocity has turned against the start's direction (along the
+ * exact motion it never does: a stage that shows it has stepped past the stop, where the
+ * equations' right-hand side jumps). */
+static double horizontal_speed(const ch_appell_hamel *p, const double *eta)
 {
     const double u = hypot(eta[0], eta[1]);
-    return u > 0.0 && isfinite(u) ? u : 0.0;
+    if (!(u > 0.0) || !isfinite(u))
+        return 0.0;
+    if (eta[0] * p->direction[0] + eta[1] * p->direction[1] < 0.0)
+        return 0.0;
+    return u;
 }
 
 static int ah_hamel_operators(void *ctx, double t, const double *x, const double *eta,
@@ -30,7 +37,7 @@ static int ah_hamel_operators(void *ctx, double t, const double *x, const double
 {
     const ch_appell_hamel *p = ctx;
     (void)t, (void)x, (void)F0;
-    const double u = horizontal_speed(eta);
+    const double u = horizontal_speed(p, eta);
     if (u == 0.0)
         return 1;
     const double Fv[9] = {1.0, 0.0, 0.0, 0.0, 1.0, 0.0,
@@ -43,7 +50,7 @@ static int ah_velocity(void *ctx, double t, const double *x, const double *eta, 
 {
     const ch_appell_hamel *p = ctx;
     (void)t, (void)x;
-    const double u = horizontal_speed(eta);
+    const double u = horizontal_speed(p, eta);
     if (u == 0.0)
         return 1;
     dx[0] = eta[0];
@@ -61,7 +68,7 @@ static int ah_hamiltonian(void *ctx, double t, const double *x, const double *y,
     const double mu = p->mass * (1.0 + p->slope * p->slope);
     eta[0] = y[0] / mu;
     eta[1] = y[1] / mu;
-    const double u = horizontal_speed(eta);
+    const double u = horizontal_speed(p, eta);
     if (u == 0.0)
         return 1;
     *H = 0.5 * (y[0] * eta[0] + y[1] * eta[1]) + p->mass * p->gravity * x[2];
@@ -78,7 +85,7 @@ static int ah_constrained_momenta(void *ctx, double t, const double *x, const do
     double H, eta[2], XH[2];
     if (ah_hamiltonian(ctx, t, x, y, &H, eta, XH))
         return 1;
-    yc[0] = p->mass * p->slope * horizontal_speed(eta);
+    yc[0] = p->mass * p->slope * horizontal_speed(p, eta);
     return 0;
 }
 
@@ -88,7 +95,7 @@ static int ah_voronets(void *ctx, double t, const double *x, const double *eta, 
 {
     const ch_appell_hamel *p = ctx;
     (void)t, (void)x;
-    const double u = horizontal_speed(eta);
+    const double u = horizontal_speed(p, eta);
     if (u == 0.0)
         return 1;
     memset(W0, 0, sizeof(double) * 6);
@@ -187,10 +194,12 @@ ch_status ch_appell_hamel_init(ch_appell_hamel *p, double mass, double slope, do
     return CH_OK;
 }
 
-void ch_appell_hamel_state(const ch_appell_hamel *p, const double position[3], double vx,
-                           double vy, double *x, double *y)
+void ch_appell_hamel_state(ch_appell_hamel *p, const double position[3], double vx, double vy,
+                           double *x, double *y)
 {
-    const double mu = p->mass * (1.0 + p->slope * p->slope);
+    const double mu = p->mass * (1.0 + p->slope * p->slope), u = hypot(vx, vy);
+    p->direction[0] = u > 0.0 ? vx / u : 0.0;
+    p->direction[1] = u > 0.0 ? vy / u : 0.0;
     memcpy(x, position, sizeof(double) * 3);
     y[0] = mu * vx;
     y[1] = mu * vy;
