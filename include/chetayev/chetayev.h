@@ -17,5 +17,6 @@
 #include "chetayev/chaplygin_sleigh.h"
 #include "chetayev/rolling_disk.h"
 #include "chetayev/appell_hamel.h"
+#include "chetayev/model.h"
 
 #endif
