@@ -7,7 +7,10 @@
 #include "chetayev/model.h"
 
 #define CH_MODEL_LIST(X)                                                                       \
-    X(ch_model_rigid_body)
+    X(ch_model_rigid_body)                                                                     \
+    X(ch_model_chaplygin_sleigh)                                                               \
+    X(ch_model_rolling_disk)                                                                   \
+    X(ch_model_appell_hamel)
 
 #define CH_MODEL_DECLARE(m) extern const ch_model m;
 CH_MODEL_LIST(CH_MODEL_DECLARE)

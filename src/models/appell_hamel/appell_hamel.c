@@ -166,13 +166,14 @@ ch_status ch_appell_hamel_init(ch_appell_hamel *p, double mass, double slope, do
     if (!p)
         return ch_error_set(err, CH_ENULL, "Appell-Hamel particle is NULL");
     if (!(mass > 0.0) || !isfinite(mass))
-        return ch_error_set(err, CH_EINVAL,
-                            "[particle] mass must be positive and finite, got %g", mass);
+        return ch_error_set_at(err, CH_EINVAL, "particle.mass",
+                               "mass must be positive and finite, got %g", mass);
     if (!isfinite(slope) || !isfinite(1.0 + slope * slope))
-        return ch_error_set(err, CH_EINVAL, "[particle] slope must be finite, got %g", slope);
+        return ch_error_set_at(err, CH_EINVAL, "particle.slope",
+                               "slope must be finite, got %g", slope);
     if (!(gravity >= 0.0) || !isfinite(gravity))
-        return ch_error_set(err, CH_EINVAL,
-                            "[particle] g must be finite and not negative, got %g", gravity);
+        return ch_error_set_at(err, CH_EINVAL, "particle.g",
+                               "g must be finite and not negative, got %g", gravity);
     *p = (ch_appell_hamel){.mass = mass, .slope = slope, .gravity = gravity};
     p->hamel = (ch_hamel){.n_quasi = 3,
                           .operators = ah_hamel_operators,

@@ -111,13 +111,15 @@ ch_status ch_sleigh_init(ch_sleigh *sl, double mass, double inertia, double offs
     if (!sl)
         return ch_error_set(err, CH_ENULL, "sleigh is NULL");
     if (!(mass > 0.0) || !isfinite(mass))
-        return ch_error_set(err, CH_EINVAL, "[sleigh] mass must be positive and finite, got %g",
+        return ch_error_set_at(err, CH_EINVAL, "sleigh.mass",
+                               "mass must be positive and finite, got %g",
                             mass);
     if (!(inertia > 0.0) || !isfinite(inertia))
-        return ch_error_set(err, CH_EINVAL,
-                            "[sleigh] inertia must be positive and finite, got %g", inertia);
+        return ch_error_set_at(err, CH_EINVAL, "sleigh.inertia",
+                               "inertia must be positive and finite, got %g", inertia);
     if (!isfinite(offset) || !isfinite(inertia + mass * offset * offset))
-        return ch_error_set(err, CH_EINVAL, "[sleigh] offset must be finite, got %g", offset);
+        return ch_error_set_at(err, CH_EINVAL, "sleigh.offset",
+                               "offset must be finite, got %g", offset);
     *sl = (ch_sleigh){.mass = mass, .inertia = inertia, .offset = offset};
     sl->inertia_contact = inertia + mass * offset * offset;
     const double M[9] = {mass, 0.0,        0.0, 0.0, sl->inertia_contact, mass * offset,

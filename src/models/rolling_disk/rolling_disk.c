@@ -131,15 +131,17 @@ ch_status ch_disk_init(ch_disk *d, double mass, double radius, double inertia_ro
     if (!d)
         return ch_error_set(err, CH_ENULL, "disk is NULL");
     if (!positive(mass))
-        return ch_error_set(err, CH_EINVAL, "[disk] mass must be positive and finite, got %g",
+        return ch_error_set_at(err, CH_EINVAL, "disk.mass",
+                               "mass must be positive and finite, got %g",
                             mass);
     if (!positive(radius))
-        return ch_error_set(err, CH_EINVAL, "[disk] radius must be positive and finite, got %g",
+        return ch_error_set_at(err, CH_EINVAL, "disk.radius",
+                               "radius must be positive and finite, got %g",
                             radius);
     if (!positive(inertia_roll) || !positive(inertia_turn) ||
         !isfinite(inertia_roll + mass * radius * radius))
-        return ch_error_set(err, CH_EINVAL,
-                            "[disk] inertia must be two positive finite values, got %g %g",
+        return ch_error_set_at(err, CH_EINVAL, "disk.inertia",
+                               "inertia must be two positive finite values, got %g %g",
                             inertia_roll, inertia_turn);
     *d = (ch_disk){.mass = mass, .radius = radius, .inertia_roll = inertia_roll,
                    .inertia_turn = inertia_turn};
