@@ -8,6 +8,7 @@
 
 #define CH_MODEL_LIST(X)                                                                       \
     X(ch_model_rigid_body)                                                                     \
+    X(ch_model_spherical_pendulum)                                                             \
     X(ch_model_chaplygin_sleigh)                                                               \
     X(ch_model_rolling_disk)                                                                   \
     X(ch_model_appell_hamel)

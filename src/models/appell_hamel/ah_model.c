@@ -131,15 +131,15 @@ static int ah_hand_rhs(const void *data, double t, const double *s, double *ds)
 }
 
 const ch_model ch_model_appell_hamel = {
-    "appell_hamel",
-    "the Appell-Hamel particle: the non-linear constraint z' = a |(x', y')| under gravity",
-    keys,
-    required,
-    ah_build,
-    ah_destroy,
-    ah_row,
-    ah_kept,
-    ah_describe,
-    ah_reference,
-    ah_hand_rhs,
-    NULL};
+    .name = "appell_hamel",
+    .summary = "the Appell-Hamel particle: the non-linear constraint z' = a |(x', y')| under gravity",
+    .keys = keys,
+    .required_sections = required,
+    .build = ah_build,
+    .destroy = ah_destroy,
+    .row = ah_row,
+    .invariant_kept = ah_kept,
+    .describe = ah_describe,
+    .reference = ah_reference,
+    .hand_rhs = ah_hand_rhs,
+    .data_size = sizeof(ah_data)};

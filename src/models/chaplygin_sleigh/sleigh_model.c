@@ -136,15 +136,15 @@ static int sleigh_hand_rhs(const void *data, double t, const double *s, double *
 }
 
 const ch_model ch_model_chaplygin_sleigh = {
-    "chaplygin_sleigh",
-    "the Chaplygin sleigh: a knife edge with its centre of mass off the contact point",
-    keys,
-    required,
-    sleigh_build,
-    sleigh_destroy,
-    sleigh_row,
-    sleigh_kept,
-    sleigh_describe,
-    sleigh_reference,
-    sleigh_hand_rhs,
-    NULL};
+    .name = "chaplygin_sleigh",
+    .summary = "the Chaplygin sleigh: a knife edge with its centre of mass off the contact point",
+    .keys = keys,
+    .required_sections = required,
+    .build = sleigh_build,
+    .destroy = sleigh_destroy,
+    .row = sleigh_row,
+    .invariant_kept = sleigh_kept,
+    .describe = sleigh_describe,
+    .reference = sleigh_reference,
+    .hand_rhs = sleigh_hand_rhs,
+    .data_size = sizeof(sleigh_data)};

@@ -113,15 +113,15 @@ static int disk_hand_rhs(const void *data, double t, const double *s, double *ds
 }
 
 const ch_model ch_model_rolling_disk = {
-    "rolling_disk",
-    "a vertical disk rolling without slipping on a plane",
-    keys,
-    required,
-    disk_build,
-    disk_destroy,
-    disk_row,
-    disk_kept,
-    disk_describe,
-    disk_reference,
-    disk_hand_rhs,
-    NULL};
+    .name = "rolling_disk",
+    .summary = "a vertical disk rolling without slipping on a plane",
+    .keys = keys,
+    .required_sections = required,
+    .build = disk_build,
+    .destroy = disk_destroy,
+    .row = disk_row,
+    .invariant_kept = disk_kept,
+    .describe = disk_describe,
+    .reference = disk_reference,
+    .hand_rhs = disk_hand_rhs,
+    .data_size = sizeof(disk_data)};
