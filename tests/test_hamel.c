@@ -5,6 +5,7 @@
  * reduced equations are compared with an independent transcription: the Lagrange-d'Alembert
  * equations in (x, y, th) with a multiplier, M q'' = f + lambda a, a.q'' = b' - a'.q'. */
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
 
 #include "chetayev/hamel.h"
@@ -157,25 +158,32 @@ static int quasi_not_chetayev(void *ctx, double t, const double *x, const double
     return 0;
 }
 
-/* Each kind of error in a description shows in its own field, by far more than FD_TOL. */
+/* Each kind of error in a description shows in its own field, by far more than FD_TOL, and
+ * fails the verdict naming it. */
+static void expect_caught(ch_system *s, const char *what, size_t offset, double min)
+{
+    double x[3] = {0.2, -0.4, 0.9}, y[2] = {0.7, -0.3}, v;
+    ch_check_report rep;
+    ch_error err = {0, "", ""};
+    assert_int_equal(ch_system_check(s, 0.8, x, y, &rep, &err), CH_ECHECK);
+    assert_non_null(strstr(err.message, what));
+    memcpy(&v, (const char *)&rep + offset, sizeof v); /* the field the error shows in */
+    assert_true(v > min);
+}
+
 static void check_catches_errors(void **state)
 {
     (void)state;
-    double x[3] = {0.2, -0.4, 0.9}, y[2] = {0.7, -0.3};
-    ch_check_report rep;
     ch_hamel h = hamel_desc();
-    h.structure = structure_wrong_sign;
     ch_system s = slipping_sleigh(&h);
-    assert_int_equal(ch_system_check(&s, 0.8, x, y, &rep, NULL), CH_OK);
-    assert_true(rep.commutator > 0.5);
+    h.structure = structure_wrong_sign;
+    expect_caught(&s, "commutators over all N", offsetof(ch_check_report, commutator), 0.5);
     h = hamel_desc();
     h.constrained_momenta = momenta_wrong;
-    assert_int_equal(ch_system_check(&s, 0.8, x, y, &rep, NULL), CH_OK);
-    assert_true(rep.constrained_momenta > 1e-3);
+    expect_caught(&s, "momenta against", offsetof(ch_check_report, constrained_momenta), 1e-3);
     h = hamel_desc();
     h.quasi_velocities = quasi_not_chetayev;
-    assert_int_equal(ch_system_check(&s, 0.8, x, y, &rep, NULL), CH_OK);
-    assert_true(rep.chetayev > 1e-3);
+    expect_caught(&s, "Chetayev's condition", offsetof(ch_check_report, chetayev), 1e-3);
 }
 
 /* The independent transcription: q = (x, y, th), centre of mass (x - a... ) at

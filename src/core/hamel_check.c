@@ -5,6 +5,7 @@
  * Chetayev's condition (3.21): the virtual displacements X_s, s < k, satisfy
  * df_j/dxdot_i X_s x_i = 0 for every constraint j >= k. */
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "chetayev/hamel.h"
@@ -211,6 +212,14 @@ static ch_status check_at(const ch_system *sys, double t, const double *x, const
         eta[j] = 0.0;
     if (h->operators(sys->ctx, t, x, eta, F, sys->time_operator ? F0 : NULL))
         return CH_ECALLBACK;
+    /* the verdict's scale: the sizes of the compared quantities (H* in check_hamiltonian) */
+    for (int s = 0; s < k; s++)
+        rep->scale = upd(eta[s], upd(XH[s], upd(y[s], rep->scale)));
+    for (int i = 0; i < n; i++) {
+        rep->scale = upd(x[i], rep->scale);
+        for (int r = 0; r < N; r++)
+            rep->scale = upd(F[i * N + r], rep->scale);
+    }
     if (sys->operators) {
         double F0k[CH_MAX_N];
         if (sys->operators(sys->ctx, t, x, Fk, sys->time_operator ? F0k : NULL))
@@ -234,6 +243,37 @@ static ch_status check_at(const ch_system *sys, double t, const double *x, const
             st = check_quasi_velocities(sys, t, x, eta, F, dx, rep);
     }
     return st;
+}
+
+/* As ch_system_check's verdict: each checked mismatch within CH_CHECK_TOLERANCE * scale; err
+ * names every failed check with its figure. */
+static ch_status verdict(const ch_system *sys, ch_check_report *rep, ch_error *err)
+{
+    static const char *const what[] = {
+        "commutators over all N operators", "commutators [X_0, X_s] over all N",
+        "eta against dH*/dy", "X_s H* against differences of H*",
+        "free operators against the full ones", "momenta against dL*/deta on the constraint",
+        "Chetayev's condition (3.21)", "quasi-velocities against the operators (3.3)"};
+    const double figure[] = {rep->commutator, rep->commutator_0,     rep->eta,
+                             rep->XH,         rep->free_operators,   rep->constrained_momenta,
+                             rep->chetayev,   rep->quasi_inverse};
+    rep->tolerance = CH_CHECK_TOLERANCE * rep->scale;
+    char list[200] = "";
+    size_t used = 0;
+    for (size_t i = 0; i < sizeof figure / sizeof figure[0]; i++) {
+        if (figure[i] < 0.0 || figure[i] <= rep->tolerance) /* negative: not checked */
+            continue;
+        int w = snprintf(list + used, sizeof list - used, "%s%s %.3g", used ? "; " : "",
+                         what[i], figure[i]);
+        if (w < 0 || (size_t)w >= sizeof list - used)
+            break;
+        used += (size_t)w;
+    }
+    if (!list[0])
+        return CH_OK;
+    return ch_error_set(err, CH_ECHECK, "%s fails its self-check (tolerance %.2g = %.0e x scale "
+                        "%.3g): %s", sys->name ? sys->name : "the system", rep->tolerance,
+                        CH_CHECK_TOLERANCE, rep->scale, list);
 }
 
 ch_status ch_hamel_check(const ch_system *sys, double t, const double *x, const double *y,
@@ -262,5 +302,5 @@ ch_status ch_hamel_check(const ch_system *sys, double t, const double *x, const 
         return ch_error_set(err, st, "%s: a callback of the non-holonomic system failed during "
                                      "the check (%s)",
                             sys->name ? sys->name : "system", ch_status_string(st));
-    return CH_OK;
+    return verdict(sys, rep, err);
 }

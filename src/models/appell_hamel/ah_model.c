@@ -132,7 +132,7 @@ static int ah_hand_rhs(const void *data, double t, const double *s, double *ds)
 
 const ch_model ch_model_appell_hamel = {
     .name = "appell_hamel",
-    .summary = "the Appell-Hamel particle: the non-linear constraint z' = a |(x', y')| under gravity",
+    .summary = "the Appell-Hamel particle: the constraint z' = a |(x', y')| under gravity",
     .keys = keys,
     .required_sections = required,
     .build = ah_build,

@@ -170,7 +170,8 @@ void ch_sleigh_exact(const ch_sleigh *sl, double v0, double omega0, double theta
         return;
     }
     /* tanh c0 = v0 / v_inf with v_inf^2 - v0^2 = J' omega0^2 / m, written without the
-     * cancellation of atanh near 1: sinh c0 = v0 / w, cosh c0 = v_inf / w, w = sqrt(J'/m)|omega0| */
+     * cancellation of atanh near 1: sinh c0 = v0 / w, cosh c0 = v_inf / w,
+     * w = sqrt(J'/m) |omega0| */
     const double w = sqrt(Jc / m) * fabs(omega0);
     const double v_inf = hypot(v0, w);
     const double kappa = sl->offset * m * v_inf / Jc;
