@@ -21,3 +21,6 @@ set_tests_properties(exported_names PROPERTIES LABELS unit)
 add_test(NAME exported_names_fail COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/exported_names.sh
          $<TARGET_FILE:test_quaternion>)
 set_tests_properties(exported_names_fail PROPERTIES WILL_FAIL TRUE LABELS unit)
+# `chetayev run` end to end on the non-holonomic scenes: the test runs the program.
+set_tests_properties(test_nh_run PROPERTIES ENVIRONMENT
+                     "CH_SOURCE_DIR=${PROJECT_SOURCE_DIR};CH_CLI=$<TARGET_FILE:chetayev_cli>")
