@@ -17,6 +17,7 @@
 #include "chetayev/chaplygin_sleigh.h"
 #include "chetayev/rolling_disk.h"
 #include "chetayev/appell_hamel.h"
+#include "chetayev/quasi_particle.h"
 #include "chetayev/model.h"
 
 #endif
