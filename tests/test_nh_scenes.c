@@ -12,6 +12,9 @@
 #include "testutil.h"
 
 static const char *const scenes[] = {"chaplygin_sleigh", "rolling_disk", "appell_hamel"};
+/* with a hand-written right-hand side: those and the holonomic non-linear one */
+static const char *const hand_scenes[] = {"chaplygin_sleigh", "rolling_disk", "appell_hamel",
+                                          "quasi_particle"};
 
 static void load(const char *name, ch_model_instance *inst)
 {
@@ -62,9 +65,9 @@ static void hand_rhs_agrees(void **state)
 {
     (void)state;
     ch_test_seed(12);
-    for (size_t c = 0; c < sizeof scenes / sizeof scenes[0]; c++) {
+    for (size_t c = 0; c < sizeof hand_scenes / sizeof hand_scenes[0]; c++) {
         ch_model_instance inst;
-        load(scenes[c], &inst);
+        load(hand_scenes[c], &inst);
         const ch_system *s = inst.system;
         const int n = s->n, k = s->k;
         for (int trial = 0; trial <= 20; trial++) {
