@@ -1,17 +1,35 @@
 # Per-test properties: labels (`long` for the slow ones) and the checkers' _fail twins.
 set_tests_properties(test_checker_fail PROPERTIES WILL_FAIL TRUE)
 set_tests_properties(test_splitting_long_axes test_splitting_long_exact PROPERTIES LABELS "long")
-# The bench's error measures are unit-tested from their sources (apps/bench/*.c is otherwise
-# compiled into the program only).
+# The bench's parts are unit-tested from its library (apps/bench/bench.cmake).
 if(TARGET test_bench)
-  target_sources(test_bench PRIVATE ${PROJECT_SOURCE_DIR}/apps/bench/metrics.c
-                 ${PROJECT_SOURCE_DIR}/apps/bench/fused.c)
-  target_include_directories(test_bench PRIVATE ${PROJECT_SOURCE_DIR}/apps/bench)
+  target_sources(test_bench PRIVATE ${PROJECT_SOURCE_DIR}/apps/bench/peers.c)
+  target_link_libraries(test_bench PRIVATE chetayev_bench_lib)
 endif()
-# `chetayev bench --smoke`: every method gives finite figures and its order's slope.
-add_test(NAME bench_smoke COMMAND $<TARGET_FILE:chetayev_cli> bench --smoke
-         --out ${CMAKE_CURRENT_BINARY_DIR}/bench-smoke)
-set_tests_properties(bench_smoke PROPERTIES LABELS "bench")
+# `chetayev bench --smoke`: every method gives finite figures and its order's slope, and the run
+# reports its progress on stderr.
+add_test(NAME bench_smoke COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/bench_smoke.sh
+         $<TARGET_FILE:chetayev_cli> ${CMAKE_CURRENT_BINARY_DIR}/bench-smoke)
+set_tests_properties(bench_smoke PROPERTIES LABELS "bench" FIXTURES_SETUP bench_smoke_out)
+# Every CSV file the smoke run writes parses with a strict RFC 4180 reader, each record as wide
+# as its header (drift.csv has no rows without the long horizon).
+add_executable(csv_check ${CMAKE_CURRENT_LIST_DIR}/csv_check.c)
+target_compile_options(csv_check PRIVATE ${CH_WARNINGS})
+set(CH_SMOKE_OUT ${CMAKE_CURRENT_BINARY_DIR}/bench-smoke)
+add_test(NAME bench_csv COMMAND csv_check ${CH_SMOKE_OUT}/drift.csv --rows
+         ${CH_SMOKE_OUT}/workprecision.csv ${CH_SMOKE_OUT}/summary.csv
+         ${CH_SMOKE_OUT}/ratios.csv ${CH_SMOKE_OUT}/fastest.csv)
+set_tests_properties(bench_csv PROPERTIES LABELS "bench" FIXTURES_REQUIRED bench_smoke_out)
+# `chetayev bench SCENE` benchmarks the scene's own model (the rotating platform with its frame).
+add_test(NAME bench_scene COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/bench_scene.sh
+         $<TARGET_FILE:chetayev_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/bench-scene)
+set_tests_properties(bench_scene PROPERTIES LABELS "bench")
+# `chetayev` links neither GSL nor SUNDIALS; `chetayev bench` finds chetayev-bench beside it and
+# in an installed tree, and says so when it is missing.
+add_test(NAME bench_linkage COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/bench_linkage.sh
+         $<TARGET_FILE:chetayev_cli> $<TARGET_FILE:chetayev_bench> ${PROJECT_BINARY_DIR}
+         ${CMAKE_COMMAND})
+set_tests_properties(bench_linkage PROPERTIES LABELS "bench")
 include(${CMAKE_CURRENT_LIST_DIR}/hard/hard.cmake)
 # Exported names carry the ch_ prefix.
 add_test(NAME exported_names COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/exported_names.sh
