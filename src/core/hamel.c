@@ -56,8 +56,9 @@ ch_status ch_hamel_validate(const ch_system *sys, ch_error *err)
     return CH_OK;
 }
 
-ch_status ch_hamel_constrained_momenta(const ch_system *sys, double t, const double *x,
-                                       const double *y, double *yc)
+/* The constrained momenta with the free eta already known (the right-hand side has them). */
+static ch_status momenta_at(const ch_system *sys, double t, const double *x, const double *y,
+                            const double *eta, double *yc)
 {
     const ch_hamel *h = sys->hamel;
     const int N = h->n_quasi, k = sys->k;
@@ -65,8 +66,8 @@ ch_status ch_hamel_constrained_momenta(const ch_system *sys, double t, const dou
         return CH_OK;
     if (h->constrained_momenta)
         return h->constrained_momenta(sys->ctx, t, x, y, yc) ? CH_ECALLBACK : CH_OK;
-    double M[NQ * NQ], H, eta[NQ], XH[NQ];
-    if (h->metric(sys->ctx, t, x, M) || sys->hamiltonian(sys->ctx, t, x, y, &H, eta, XH))
+    double M[NQ * NQ];
+    if (h->metric(sys->ctx, t, x, M))
         return CH_ECALLBACK;
     for (int j = k; j < N; j++) {
         double v = 0.0;
@@ -75,6 +76,15 @@ ch_status ch_hamel_constrained_momenta(const ch_system *sys, double t, const dou
         yc[j - k] = v;
     }
     return CH_OK;
+}
+
+ch_status ch_hamel_constrained_momenta(const ch_system *sys, double t, const double *x,
+                                       const double *y, double *yc)
+{
+    double H, eta[NQ], XH[NQ];
+    if (sys->hamel->metric && sys->hamiltonian(sys->ctx, t, x, y, &H, eta, XH))
+        return CH_ECALLBACK;
+    return momenta_at(sys, t, x, y, eta, yc);
 }
 
 /* Solves A z = b (m x m, row-major, destroyed) by Gaussian elimination with partial pivoting;
@@ -151,7 +161,7 @@ ch_status ch_hamel_rhs(const ch_system *sys, double t, const double *x, const do
     for (int j = k; j < N; j++)
         eta[j] = 0.0;
     memcpy(ym, y, sizeof(double) * k);
-    ch_status st = ch_hamel_constrained_momenta(sys, t, x, y, ym + k);
+    ch_status st = momenta_at(sys, t, x, y, eta, ym + k);
     if (!st)
         st = reduced_velocity(sys, t, x, eta, F, dx);
     if (st)
