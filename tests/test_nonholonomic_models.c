@@ -114,6 +114,32 @@ static void sleigh_edges(void **state)
     assert_non_null(strstr(err.message, "inertia"));
 }
 
+/* Hard cases of the closed form: a sleigh moving backwards whose forward speed passes through 0
+ * (the centre of mass behind the motion is unstable: it turns round), a start at v = 0, and
+ * a fast spin (kappa ~ 31: omega decays by e^-310 by T = 10). rk8 at h = 1e-3 resolves
+ * kappa h = 0.03: local error ~ (kappa h)^9 relative, ~ 1e-9 of v_inf after 1e4 steps at
+ * worst; the bound is relative to v_inf and omega0. */
+static void sleigh_hard_cases(void **state)
+{
+    (void)state;
+    static const double cases[][2] = {{-2.0, 0.5}, {0.0, 1.0}, {0.1, 50.0}};
+    ch_sleigh sl;
+    assert_int_equal(ch_sleigh_init(&sl, 2.0, 0.5, 0.4, NULL), CH_OK);
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        const double v0 = cases[c][0], w0 = cases[c][1], pos[3] = {0, 0, 0.2};
+        double x[3], y[2], v, w, ve, we, the;
+        ch_sleigh_state(&sl, pos, v0, w0, x, y);
+        run(&sl.system, "rk8", 1e-3, 10.0, x, y);
+        ch_sleigh_velocity(&sl, y, &v, &w);
+        ch_sleigh_exact(&sl, v0, w0, pos[2], 10.0, &ve, &we, &the);
+        const double v_inf = hypot(v0, sqrt(sl.inertia_contact / sl.mass) * w0);
+        CH_ASSERT_NEAR(v, ve, RUN_TOL * v_inf);
+        CH_ASSERT_NEAR(w, we, RUN_TOL * fabs(w0));
+        CH_ASSERT_NEAR(x[2], the, RUN_TOL * (1.0 + fabs(the)));
+        assert_true(ve > 0.0); /* every case ends running forward */
+    }
+}
+
 static void disk_closed_form(void **state)
 {
     (void)state;
@@ -198,7 +224,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(sleigh_closed_form),     cmocka_unit_test(sleigh_position),
-        cmocka_unit_test(sleigh_edges),           cmocka_unit_test(disk_closed_form),
+        cmocka_unit_test(sleigh_edges),           cmocka_unit_test(sleigh_hard_cases),
+        cmocka_unit_test(disk_closed_form),
         cmocka_unit_test(appell_hamel_closed_form), cmocka_unit_test(appell_hamel_stop),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
