@@ -42,3 +42,4 @@ set_tests_properties(exported_names_fail PROPERTIES WILL_FAIL TRUE LABELS unit)
 # `chetayev run` end to end on the non-holonomic scenes: the test runs the program.
 set_tests_properties(test_nh_run PROPERTIES ENVIRONMENT
                      "CH_SOURCE_DIR=${PROJECT_SOURCE_DIR};CH_CLI=$<TARGET_FILE:chetayev_cli>")
+set_tests_properties(test_nh_long PROPERTIES LABELS "long")
