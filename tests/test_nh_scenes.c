@@ -14,7 +14,7 @@
 static const char *const scenes[] = {"chaplygin_sleigh", "rolling_disk", "appell_hamel"};
 /* with a hand-written right-hand side: those and the holonomic non-linear one */
 static const char *const hand_scenes[] = {"chaplygin_sleigh", "rolling_disk", "appell_hamel",
-                                          "quasi_particle"};
+                                          "quasi_particle", "suslov"};
 
 static void load(const char *name, ch_model_instance *inst)
 {

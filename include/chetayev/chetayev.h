@@ -18,6 +18,7 @@
 #include "chetayev/rolling_disk.h"
 #include "chetayev/appell_hamel.h"
 #include "chetayev/quasi_particle.h"
+#include "chetayev/suslov.h"
 #include "chetayev/model.h"
 
 #endif

@@ -12,7 +12,8 @@
     X(ch_model_chaplygin_sleigh)                                                               \
     X(ch_model_rolling_disk)                                                                   \
     X(ch_model_appell_hamel)                                                                   \
-    X(ch_model_quasi_particle)
+    X(ch_model_quasi_particle)                                                                 \
+    X(ch_model_suslov)
 
 #define CH_MODEL_DECLARE(m) extern const ch_model m;
 CH_MODEL_LIST(CH_MODEL_DECLARE)
