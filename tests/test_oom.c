@@ -48,15 +48,8 @@ static void add_dir(scene_list *l, const char *dir)
     struct dirent *e;
     while ((e = readdir(d)) && l->n < 64) {
         size_t len = strlen(e->d_name);
-        if (len > 4 && !strcmp(e->d_name + len - 4, ".ini")) {
-            snprintf(l->path[l->n], sizeof l->path[0], "%s/%s", dir, e->d_name);
-            /* the rigid-body scenes (ch_scene_load reads those; other models have their own
-             * tests) */
-            ch_scene_text *t;
-            assert_int_equal(ch_scene_text_load(l->path[l->n], &t, NULL), CH_OK);
-            l->n += !strcmp(ch_scene_text_model(t), "rigid_body");
-            ch_scene_text_free(t);
-        }
+        if (len > 4 && !strcmp(e->d_name + len - 4, ".ini"))
+            snprintf(l->path[l->n++], sizeof l->path[0], "%s/%s", dir, e->d_name);
     }
     closedir(d);
 }
