@@ -303,12 +303,14 @@ static void methods_refuse_or_run(void **state)
         assert_non_null(strstr(err.message, "non-holonomic"));
         assert_non_null(strstr(err.message, refused[i]));
         assert_null(st);
+        assert_false(ch_method_takes_nonholonomic(ch_method_find(refused[i])));
     }
     const char *taken[] = {"euler", "rk4", "rk8", "gauss2", "gauss4", "gauss6",
                            "gauss2-yoshida4"};
     for (size_t i = 0; i < sizeof taken / sizeof taken[0]; i++) {
         ch_stepper *st = NULL;
         double x[3] = {0.2, -0.4, 0.9}, y[2] = {0.7, -0.3}, t = 0.0;
+        assert_true(ch_method_takes_nonholonomic(ch_method_find(taken[i])));
         assert_int_equal(ch_stepper_create_by_name(taken[i], &s, &st, NULL), CH_OK);
         assert_int_equal(ch_integrate(st, &t, 0.1, 0.01, x, y, NULL), CH_OK);
         ch_stepper_destroy(st);

@@ -78,6 +78,10 @@ static int cmd_methods(int argc, char **argv)
         printf("properties: %s\nneeds:      ", ch_method_flags_string(m->flags, flags,
                                                                      sizeof flags));
         print_needs(m->needs);
+        printf("non-holonomic systems: %s\n",
+               ch_method_takes_nonholonomic(m)
+                   ? "taken (the reduced Hamel equations, docs/hamel.md)"
+                   : "refused (relies on a Lie-algebra action or exact flows)");
         printf("reference:  %s\n", m->reference);
         return 0;
     }

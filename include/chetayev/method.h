@@ -85,6 +85,11 @@ const ch_method *ch_method_find(const char *name);
  * err naming the missing capability. */
 ch_status ch_method_supports(const ch_method *method, const ch_system *sys, ch_error *err);
 
+/* Non-zero when the method takes non-holonomic systems (ch_system.hamel, include/chetayev/
+ * hamel.h): it needs nothing a non-holonomic system cannot have (an exp action or exact flows,
+ * a Lie algebra of the free operators, a mechanical split, pieces). */
+int ch_method_takes_nonholonomic(const ch_method *method);
+
 /* Short comma-separated text of a method's flags ("explicit,symmetric,..."), never NULL. */
 const char *ch_method_flags_string(unsigned flags, char *buf, size_t len);
 

@@ -29,17 +29,22 @@ const ch_method *ch_method_find(const char *name)
     return NULL;
 }
 
+/* A non-holonomic system has no Lie-algebra action of its free operators and no exact flows:
+ * methods built on them would lose order without a word (issue 12). */
+int ch_method_takes_nonholonomic(const ch_method *m)
+{
+    const unsigned group_needs =
+        CH_NEED_EXP_ACTION | CH_NEED_CONSTANT_STRUCTURE | CH_NEED_MECHANICAL | CH_NEED_PIECES |
+        CH_NEED_LIE_ALGEBRA | CH_NEED_EXP_FLOW;
+    return m && !(m->needs & group_needs);
+}
+
 ch_status ch_method_supports(const ch_method *m, const ch_system *sys, ch_error *err)
 {
     if (!m || !sys)
         return ch_error_set(err, CH_ENULL, "method or system is NULL");
     const char *sname = sys->name ? sys->name : "the system";
-    /* A non-holonomic system has no Lie-algebra action of its free operators and no exact
-     * flows: methods built on them would lose order without a word (issue 12). */
-    const unsigned group_needs =
-        CH_NEED_EXP_ACTION | CH_NEED_CONSTANT_STRUCTURE | CH_NEED_MECHANICAL | CH_NEED_PIECES |
-        CH_NEED_LIE_ALGEBRA | CH_NEED_EXP_FLOW;
-    if (sys->hamel && (m->needs & group_needs))
+    if (sys->hamel && !ch_method_takes_nonholonomic(m))
         return ch_error_set(err, CH_EUNSUPPORTED,
                             "%s relies on a Lie-algebra action or exact flows of the free "
                             "operators; %s is non-holonomic (its free operators do not close), "
