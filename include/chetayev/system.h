@@ -128,6 +128,11 @@ typedef struct ch_system {
     int (*invariants)(void *ctx, double t, const double *x, const double *y, double *values);
     /* Optional: n_constraints names (e.g. "|lambda|^2 - 1") for messages; NULL: numbered. */
     const char *const *constraint_names;
+    /* Non-holonomic (Hamel) systems: the full basis of N >= k quasi-velocities with the
+     * constraints eta_j = 0 for j >= k (include/chetayev/hamel.h). NULL: a holonomic system.
+     * With it, structure_constants and structure stay NULL (the structure is over all N),
+     * and operators may be NULL (operators that depend on eta cannot be given without it). */
+    const struct ch_hamel *hamel;
 } ch_system;
 
 /* Checks that a system description is complete and its dimensions are in range. */
@@ -156,6 +161,11 @@ typedef struct ch_check_report {
     double scale;      /* largest size of the compared quantities: |H*|, |eta_s|, |X_s H*|,
                           |F_is|, |x_i|, the differenced terms and the flows' end points */
     double tolerance;  /* CH_CHECK_TOLERANCE * scale: the bound every mismatch must meet */
+    /* Non-holonomic systems only (-1 otherwise; commutator is then over all N operators): */
+    double free_operators;      /* |operators - the first k columns of hamel->operators| */
+    double constrained_momenta; /* |y_r - dL* /d eta_r| on the constraint, r < N */
+    double chetayev;            /* |df_j/dxdot_i X_s x_i|, j >= k, s < k: condition (3.21) */
+    double quasi_inverse;       /* |f(t, x, F(t, x, eta)) - eta| and |(df/dxdot) F - I| */
 } ch_check_report;
 
 /* Relative tolerance of ch_system_check's verdict: each mismatch must be at most
