@@ -22,6 +22,7 @@ static int report_line(double t, const ch_check_report *r, int ok)
         printf("  %-10s [X_0, X_s] against c_0s^m %.2e\n", "", r->commutator_0);
     /* a non-holonomic system's own checks (docs/hamel.md); -1: not checked */
     if (r->constrained_momenta >= 0.0 || r->chetayev >= 0.0 || r->quasi_inverse >= 0.0) {
+        const double tol = r->tolerance;
         const int nh_ok = r->free_operators <= tol && r->constrained_momenta <= tol &&
                           r->chetayev <= tol && r->quasi_inverse <= tol;
         printf("  %-10s momenta dL*/deta %.2e  Chetayev (3.21) %.2e  quasi-velocities (3.3) "

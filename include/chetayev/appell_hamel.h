@@ -15,6 +15,8 @@
 extern "C" {
 #endif
 
+#include "chetayev/api_begin.h"
+
 /* Invariants, in ch_system_invariants order: energy and the constraint residual. */
 enum { CH_AH_ENERGY = 0, CH_AH_CONSTRAINT = 1, CH_AH_N_INVARIANTS = 2 };
 
@@ -48,6 +50,8 @@ void ch_appell_hamel_exact(const ch_appell_hamel *p, const double position0[3], 
 /* The time at which the horizontal speed reaches 0 (u0 (1 + a^2) / a g; +Inf when a g <= 0,
  * where it never does). */
 double ch_appell_hamel_stop_time(const ch_appell_hamel *p, double vx0, double vy0);
+
+#include "chetayev/api_end.h"
 
 #ifdef __cplusplus
 }

@@ -11,6 +11,8 @@
 extern "C" {
 #endif
 
+#include "chetayev/api_begin.h"
+
 /* Invariants of the sleigh, in ch_system_invariants order. */
 enum { CH_SLEIGH_ENERGY = 0, CH_SLEIGH_SIDE_SPEED = 1, CH_SLEIGH_N_INVARIANTS = 2 };
 
@@ -40,6 +42,8 @@ void ch_sleigh_velocity(const ch_sleigh *sl, const double *y, double *v, double 
  * v_inf = sqrt(2E/m), kappa = a m v_inf / J', c0 = atanh(v0 / v_inf). */
 void ch_sleigh_exact(const ch_sleigh *sl, double v0, double omega0, double theta0, double t,
                      double *v, double *omega, double *theta);
+
+#include "chetayev/api_end.h"
 
 #ifdef __cplusplus
 }

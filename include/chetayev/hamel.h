@@ -25,6 +25,8 @@
 extern "C" {
 #endif
 
+#include "chetayev/api_begin.h"
+
 /* Largest N (all quasi-velocities) of a non-holonomic system. */
 #define CH_HAMEL_MAX_N 8
 
@@ -102,6 +104,8 @@ ch_status ch_hamel_rhs(const ch_system *sys, double t, const double *x, const do
  * for a non-holonomic system. */
 ch_status ch_hamel_check(const ch_system *sys, double t, const double *x, const double *y,
                          ch_check_report *report, ch_error *err);
+
+#include "chetayev/api_end.h"
 
 #ifdef __cplusplus
 }

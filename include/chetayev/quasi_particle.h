@@ -13,6 +13,8 @@
 extern "C" {
 #endif
 
+#include "chetayev/api_begin.h"
+
 /* Invariants: the energy m |q'|^2 / 2 + V (not H*, which is not conserved here). */
 enum { CH_QP_ENERGY = 0, CH_QP_N_INVARIANTS = 1 };
 
@@ -40,6 +42,8 @@ ch_status ch_quasi_particle_state(const ch_quasi_particle *p, const double posit
 /* The Cartesian velocity (vx, vy) of a state. */
 void ch_quasi_particle_velocity(const ch_quasi_particle *p, const double *y, double *vx,
                                 double *vy);
+
+#include "chetayev/api_end.h"
 
 #ifdef __cplusplus
 }

@@ -12,6 +12,8 @@
 extern "C" {
 #endif
 
+#include "chetayev/api_begin.h"
+
 /* Invariants of the disk, in ch_system_invariants order: energy and the two slip speeds. */
 enum { CH_DISK_ENERGY = 0, CH_DISK_SLIP_X = 1, CH_DISK_SLIP_Y = 2, CH_DISK_N_INVARIANTS = 3 };
 
@@ -38,6 +40,8 @@ void ch_disk_rates(const ch_disk *d, const double *y, double *theta_dot, double 
  * R theta'/phi' (a straight line when phi' = 0). position0 and position as in ch_disk_state. */
 void ch_disk_exact(const ch_disk *d, const double position0[4], double theta_dot,
                    double phi_dot, double t, double position[4]);
+
+#include "chetayev/api_end.h"
 
 #ifdef __cplusplus
 }

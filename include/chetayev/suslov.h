@@ -12,6 +12,8 @@
 extern "C" {
 #endif
 
+#include "chetayev/api_begin.h"
+
 /* Invariants, in ch_system_invariants order. */
 enum { CH_SUSLOV_ENERGY = 0, CH_SUSLOV_OMEGA3 = 1, CH_SUSLOV_NORM = 2, CH_SUSLOV_N_INVARIANTS = 3 };
 
@@ -39,6 +41,8 @@ void ch_suslov_omega(const ch_suslov *s, const double *y, double *w1, double *w2
  * CH_EINVAL for another inertia. */
 ch_status ch_suslov_exact(const ch_suslov *s, double w1, double w2, double t, double *w1_t,
                           double *w2_t);
+
+#include "chetayev/api_end.h"
 
 #ifdef __cplusplus
 }
