@@ -12,9 +12,12 @@ foreach(src ${CH_TEST_SOURCES})
   add_executable(${name} ${src})
   target_compile_options(${name} PRIVATE ${CH_WARNINGS})
   target_link_libraries(${name} PRIVATE ch_testutil)
-  add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT "CH_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
-                       LABELS unit)
+  # test_*_fail.c are negative controls, registered in labels.cmake through expect_failure.cmake
+  if(NOT name MATCHES "_fail$")
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "CH_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+                         LABELS unit)
+  endif()
 endforeach()
 include(${CMAKE_CURRENT_SOURCE_DIR}/labels.cmake OPTIONAL)
 

@@ -1,5 +1,12 @@
 # Per-test properties: labels (`long` for the slow ones) and the checkers' _fail twins.
-set_tests_properties(test_checker_fail PROPERTIES WILL_FAIL TRUE)
+# Negative controls pass only when they fail for their reason (expect_failure.cmake): an exit
+# status and the messages of that failure, never a crash or a setup error.
+add_test(NAME test_checker_fail COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:test_checker_fail>
+         -DEXIT=1 "-DMATCH=order fit observed_order\\(&ch_method_rk4\\) = [0-9.]+, claimed 4;\
+observed order observed_order\\(&impostor\\) = [0-9.]+ is outside \\[4 - 0.3, 4 \\+ 0.5\\];\
+FAILED  \\] third_order_tableau_claimed_fourth"
+         -P ${CMAKE_CURRENT_LIST_DIR}/expect_failure.cmake)
+set_tests_properties(test_checker_fail PROPERTIES LABELS unit)
 set_tests_properties(test_splitting_long_axes test_splitting_long_exact PROPERTIES LABELS "long")
 # The bench's error measures are unit-tested from their sources (apps/bench/*.c is otherwise
 # compiled into the program only).
@@ -18,6 +25,8 @@ add_test(NAME exported_names COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/exported_nam
          $<TARGET_FILE:chetayev_static>)
 set_tests_properties(exported_names PROPERTIES LABELS unit)
 # ... and the check can fail: a test program exports main.
-add_test(NAME exported_names_fail COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/exported_names.sh
-         $<TARGET_FILE:test_quaternion>)
-set_tests_properties(exported_names_fail PROPERTIES WILL_FAIL TRUE LABELS unit)
+add_test(NAME exported_names_fail COMMAND ${CMAKE_COMMAND} -DPROGRAM=bash
+         "-DARGS=${CMAKE_CURRENT_LIST_DIR}/exported_names.sh;$<TARGET_FILE:test_quaternion>"
+         -DEXIT=1 "-DMATCH=exported without the ch_ prefix:;\n  main\n"
+         -P ${CMAKE_CURRENT_LIST_DIR}/expect_failure.cmake)
+set_tests_properties(exported_names_fail PROPERTIES LABELS unit)

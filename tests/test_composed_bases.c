@@ -53,7 +53,7 @@ static void orders_of_composed_bases(void **state)
         /* below 1e-12 the reference and the solvers' tolerance dominate: dropped */
         double p = ch_test_order_slope(5, h, err, 1e-12);
         print_message("  %-18s order %d, observed %.2f\n", m->name, m->order, p);
-        CH_ASSERT_LE(m->order - 0.3, p); /* DESIGN.md sec. 6 */
+        CH_ASSERT_ORDER(p, m->order); /* docs/design.md sec. 6.2 */
         tested++;
     }
     assert_true(tested >= 2); /* lgvi-yoshida4 and gauss2-yoshida4 at least */

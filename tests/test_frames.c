@@ -116,7 +116,7 @@ static void frame_agreement(const ch_rb_frames *f, const char *label)
     print_message("rotating frame (%s): discrepancy %.2e %.2e %.2e %.2e, at h = 1e-3 %.2e\n",
                   label, err[0], err[1], err[2], err[3], fine);
     /* points below 1e-13 are the round-off of 2000 steps */
-    CH_ASSERT_LE(4.0 - 0.3, ch_test_order_slope(4, h, err, 1e-13));
+    CH_ASSERT_ORDER(ch_test_order_slope(4, h, err, 1e-13), 4.0);
     CH_ASSERT_LE(fine, 1e-10); /* the bound at the fine step */
 }
 
@@ -250,7 +250,7 @@ static void gauge_changes_momenta_not_motion(void **state)
                   ex[0], ex[1], ex[2], ey[0], ey[1], ey[2]);
     /* two rk4 discretisations of one motion in different momenta: O(h^4) apart */
     /* points below 1e-14 are the round-off of 2000 steps */
-    CH_ASSERT_LE(4.0 - 0.3, ch_test_order_slope(3, h, ex, 1e-14));
+    CH_ASSERT_ORDER(ch_test_order_slope(3, h, ex, 1e-14), 4.0);
     CH_ASSERT_LE(ex[2], 1e-12); /* the bound */
     CH_ASSERT_LE(ey[2], 1e-12); /* the momenta differ by exactly X f */
 }
@@ -347,7 +347,7 @@ static void jacobi_integral_kept_in_steady_rotation(void **state)
             dev[i] = invariant_deviation("rk4", &rb, x, y, CH_RB_ENERGY, 5.0, h[i], 5);
         print_message("Jacobi integral, rk4: %.2e %.2e %.2e\n", dev[0], dev[1], dev[2]);
         /* a kept invariant: rk4's error in it is its global error, O(h^4) */
-        assert_true(ch_test_order_slope(3, h, dev, 1e-13) >= 4.0 - 0.3);
+        CH_ASSERT_ORDER(ch_test_order_slope(3, h, dev, 1e-13), 4.0);
         for (int m = 0; m < ch_method_count(); m++) {
             const ch_method *me = ch_method_at(m);
             ch_stepper *probe = NULL;
@@ -751,7 +751,7 @@ static void splitting_with_the_frame_piece(void **state)
         double slope = ch_test_order_slope(4, h, err, 1e-12); /* above the reference's error */
         print_message("%s with the frame piece: errors %.2e %.2e %.2e %.2e, slope %.2f\n",
                       methods[m]->name, err[0], err[1], err[2], err[3], slope);
-        CH_ASSERT_LE(methods[m]->order - 0.3, slope); /* DESIGN.md sec. 6 */
+        CH_ASSERT_ORDER(slope, methods[m]->order); /* docs/design.md sec. 6.2 */
     }
     double early = 0.0, late = 0.0, x[4], y[3], v0[8], v[8];
     memcpy(x, x0, sizeof x);

@@ -472,7 +472,7 @@ static void extreme_body(int id, const char *scene, enum rounding model)
         /* DESIGN.md sec. 6: the observed order is >= order - 0.3; a method too accurate to
          * leave three points above the floor must have reached the floor */
         if (npts >= 3) {
-            HARD_LE(m->order - 0.3, p);
+            HARD_ORDER(p, m->order);
         } else {
             HARD_LE(smallest_err, floor);
         }

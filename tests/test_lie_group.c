@@ -413,7 +413,7 @@ static void test_heavy_top_order(void **state)
             /* h = 0.25 .. 0.0078; errors below 1e-10 (1000x the reference's round-off) are
              * dropped from the fit */
             double p = observed_order(m, systems[q], x0, y0, T, 8, 6, xr, yr, 1e-10);
-            CH_ASSERT_LE(m->order - 0.3, p);
+            CH_ASSERT_ORDER(p, m->order);
             /* and not higher: the descriptor states the true order */
             CH_ASSERT_LE(p, m->order + 0.5);
         }
@@ -875,7 +875,7 @@ static void test_affine_order(void **state)
             /* h = 0.25 .. 0.0078; errors below 1e-10 (1000x the reference's round-off) are
              * dropped from the fit */
             double p = observed_order(m, &systems[q], x0, y0, T, 8, 6, xr, yr, 1e-10);
-            CH_ASSERT_LE(m->order - 0.3, p);
+            CH_ASSERT_ORDER(p, m->order);
             CH_ASSERT_LE(p, m->order + 0.5);
         }
     }
@@ -909,8 +909,7 @@ static void test_affine_truncation_matters(void **state)
         /* errors below 1e-11 dropped: 200x the reference's round-off and 20x the method's
          * own (2048 steps of a few eps) */
         double p = observed_order(&m, &sys, x0, y0, T, 128, 5, xr, yr, 1e-11);
-        CH_ASSERT_LE(expect[i] - 0.3, p);
-        CH_ASSERT_LE(p, expect[i] + 0.5);
+        CH_ASSERT_ORDER(p, expect[i]);
     }
 }
 

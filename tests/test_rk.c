@@ -49,15 +49,14 @@ static void rk4_order_four(void **state)
 {
     (void)state;
     double p = observed_order("rk4", 0.2, 5);
-    CH_ASSERT_LE(4.0 - 0.3, p); /* DESIGN.md sec. 6: pass at >= order - 0.3 */
-    CH_ASSERT_LE(p, 4.0 + 0.5); /* and not a superconvergent fluke of the reference */
+    CH_ASSERT_ORDER(p, 4.0); /* docs/design.md sec. 6.2 */
 }
 
 static void rk4_normalize_order_four(void **state)
 {
     (void)state;
     double p = observed_order("rk4-normalize", 0.2, 5);
-    CH_ASSERT_LE(4.0 - 0.3, p);
+    CH_ASSERT_ORDER(p, 4.0);
 }
 
 static void rk8_order_eight(void **state)
@@ -68,16 +67,14 @@ static void rk8_order_eight(void **state)
      * and rk8 at h = 1/256 agree to 5e-15 at T = 2). */
     double p = observed_order_floor("rk8", 0.25, 4, 5e-14);
     print_message("rk8 fitted slope %.2f\n", p);
-    CH_ASSERT_LE(8.0 - 0.3, p); /* DESIGN.md sec. 6: pass at >= order - 0.3 */
-    CH_ASSERT_LE(p, 8.0 + 0.5);
+    CH_ASSERT_ORDER(p, 8.0); /* docs/design.md sec. 6.2 */
 }
 
 static void euler_order_one(void **state)
 {
     (void)state;
     double p = observed_order("euler", 0.01, 5);
-    CH_ASSERT_LE(1.0 - 0.3, p);
-    CH_ASSERT_LE(p, 1.0 + 0.5);
+    CH_ASSERT_ORDER(p, 1.0);
 }
 
 /* Drift of energy, area and |lambda|^2 over 1e5 steps at h = 0.01. The bound follows from the
@@ -144,6 +141,8 @@ static void rk4_energy_drift_scales_as_h4(void **state)
     /* drifts below 1e-13 would be round-off (sqrt(N) eps |H|); none are here */
     double p = ch_test_order_slope(3, h, drift, 1e-13);
     print_message("fitted slope %.2f\n", p);
+    /* a bound (drift <= C h^4), not an order claim: the slope may exceed 4 (measured 5.04, the
+     * h^4 term of this drift nearly cancels here), so only its lower end is asserted */
     CH_ASSERT_LE(4.0 - 0.3, p);
 }
 

@@ -470,7 +470,7 @@ static void time_dependent_potential_keeps_the_orders(void **state)
         const ch_method *m = ch_method_find(names[i]);
         double p = observed_order(m, &u.sys, x0, y0u, first_steps(m->order));
         print_message("  %-22s on the modulated user top: observed order %.2f\n", m->name, p);
-        CH_ASSERT_LE(m->order - 0.3, p); /* DESIGN.md sec. 6 */
+        CH_ASSERT_ORDER(p, m->order); /* docs/design.md sec. 6.2 */
     }
 }
 
@@ -633,7 +633,7 @@ static void splitting_orders_on_the_heavy_top(void **state)
             continue;
         double p = observed_order(m, &rb.system, x0, y0, first_steps(m->order));
         print_message("  %-24s order %d, observed %.2f\n", m->name, m->order, p);
-        CH_ASSERT_LE(m->order - 0.3, p); /* DESIGN.md sec. 6 */
+        CH_ASSERT_ORDER(p, m->order); /* docs/design.md sec. 6.2 */
         CH_ASSERT_LE(p, m->order + 0.5); /* not of a higher order than it claims */
         tested++;
     }
@@ -696,7 +696,7 @@ static void composition_calls_an_opaque_base(void **state)
         ch_method m = composition_of(&cs);
         double p = observed_order(&m, &rb.system, x0, y0, first_steps(m.order));
         print_message("  %s of an opaque Strang step: observed order %.2f\n", tabs[i]->name, p);
-        CH_ASSERT_LE(m.order - 0.3, p); /* DESIGN.md sec. 6 */
+        CH_ASSERT_ORDER(p, m.order); /* docs/design.md sec. 6.2 */
     }
     /* a split table has no meaning for an opaque base */
     ch_composition_spec cs = {&wrapped_strang, &ch_comp_bm6, 1};
@@ -908,11 +908,11 @@ static void nystrom_tables_need_the_kick_outside(void **state)
         double ps = observed_order(&ms, &rb.system, x0, y0, first_steps(6));
         double pw = observed_order(&mw, &rb.system, x0, y0, first_steps(6));
         print_message("  %s: kick outside %.2f, T outside %.2f\n", c->name, ps, pw);
-        CH_ASSERT_LE(6.0 - 0.3, ps); /* DESIGN.md sec. 6 */
+        CH_ASSERT_ORDER(ps, 6.0); /* docs/design.md sec. 6.2 */
         if (c->nystrom)
             CH_ASSERT_LE(pw, 4.0 + 0.5); /* symmetric, so of even order: 4, not 6 */
         else
-            CH_ASSERT_LE(6.0 - 0.3, pw);
+            CH_ASSERT_ORDER(pw, 6.0);
     }
 }
 

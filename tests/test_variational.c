@@ -91,7 +91,7 @@ static void check_order(const char *name, int order, double h0)
     /* Points below 1e-12, within 10x of the reference level, are dropped. */
     double slope = ch_test_order_slope(NH, hs, errs, 1e-12);
     print_message("%-12s observed order %.3f (nominal %d)\n", name, slope, order);
-    CH_ASSERT_LE(order - 0.3, slope); /* DESIGN.md sec. 6 */
+    CH_ASSERT_ORDER(slope, order); /* docs/design.md sec. 6.2 */
 }
 
 static void test_order_lgvi(void **state)
@@ -549,7 +549,7 @@ static void test_lgvi_generic_affine_group(void **state)
     }
     double slope = ch_test_order_slope(NH, hs, errs, 1e-12); /* below: reference level */
     print_message("lgvi on Aff(1): observed order %.3f\n", slope);
-    CH_ASSERT_LE(2.0 - 0.3, slope); /* DESIGN.md sec. 6 */
+    CH_ASSERT_ORDER(slope, 2.0); /* docs/design.md sec. 6.2 */
 
     double x[2] = {x0[0], x0[1]}, y[2] = {y0[0], y0[1]};
     t = 0.0;

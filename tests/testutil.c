@@ -24,6 +24,16 @@ void ch_assert_le(double a, double b, const char *ea, const char *eb, const char
     }
 }
 
+void ch_assert_order(double p, double order, const char *ep, const char *file, int line)
+{
+    print_message("order fit %s = %.3f, claimed %g (%s:%d)\n", ep, p, order, file, line);
+    if (!(order - 0.3 <= p && p <= order + 0.5)) {
+        print_error("observed order %s = %.4g is outside [%g - 0.3, %g + 0.5]\n", ep, p, order,
+                    order);
+        _fail(file, line);
+    }
+}
+
 static uint64_t rng_state = 88172645463325252ull;
 
 void ch_test_seed(uint64_t seed) { rng_state = seed ? seed : 88172645463325252ull; }

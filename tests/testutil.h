@@ -31,9 +31,17 @@ double ch_test_uniform(double lo, double hi);
 void ch_test_random_quaternion(double q[4]);
 
 /* Least-squares slope of log(err) against log(h) over the points whose error is above the
- * round-off floor `floor` (those below are dropped, DESIGN.md sec. 6). Returns NaN when fewer
+ * round-off floor `floor` (those below are dropped, docs/design.md sec. 6.2). Returns NaN when fewer
  * than three points remain. */
 double ch_test_order_slope(int n, const double *h, const double *err, double floor);
+
+/* Fails unless the observed order p lies in [order - 0.3, order + 0.5] (docs/design.md sec. 6.2):
+ * the lower bound catches a method of lower order than it claims (one order lower is 0.7 below
+ * the window), the upper bound an inflated slope (a reference that is the method itself, an
+ * error that is not the method's, a claimed order one below the true one); NaN never passes.
+ * Prints the fit, so a failure's log shows it. */
+#define CH_ASSERT_ORDER(p, order) ch_assert_order((p), (order), #p, __FILE__, __LINE__)
+void ch_assert_order(double p, double order, const char *ep, const char *file, int line);
 
 /* Least-squares slope and its standard error of y against x. */
 void ch_test_linear_fit(int n, const double *x, const double *y, double *slope,

@@ -3,9 +3,13 @@
 target_sources(test_hard PRIVATE ${CMAKE_CURRENT_LIST_DIR}/engine.c)
 target_include_directories(test_hard PRIVATE ${CMAKE_CURRENT_LIST_DIR}/..)
 
-# The contract check can fail: a method that touches the state on failure is caught.
-add_test(NAME test_hard_checker_fail COMMAND test_hard --checker-fail)
-set_tests_properties(test_hard_checker_fail PROPERTIES WILL_FAIL TRUE LABELS unit)
+# The contract check can fail: a method that touches the state on failure is caught (cmocka
+# exits 255 from this group when the check fires, measured; a crash gives no number).
+add_test(NAME test_hard_checker_fail COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:test_hard>
+         -DARGS=--checker-fail -DEXIT=255
+         "-DMATCH=bytes of 0x[0-9a-f]+ and 0x[0-9a-f]+ differ;FAILED  \\] contract_checker_fails"
+         -P ${CMAKE_CURRENT_LIST_DIR}/../expect_failure.cmake)
+set_tests_properties(test_hard_checker_fail PROPERTIES LABELS unit)
 
 # The long runs (1e7 steps per method, Kovalevskaya 1e6), split over eight processes: method i
 # runs in shard i % 8, small enough that ctest -j2 keeps both cores busy to the end.

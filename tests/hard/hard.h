@@ -35,6 +35,12 @@ extern const char *hard_current;
             print_error("in method %s:\n", hard_current);                                   \
         CH_ASSERT_LE((a), (b));                                                               \
     } while (0)
+#define HARD_ORDER(p, order)                                                                  \
+    do {                                                                                      \
+        if (!((order) - 0.3 <= (p) && (p) <= (order) + 0.5))                                  \
+            print_error("in method %s:\n", hard_current);                                   \
+        CH_ASSERT_ORDER((p), (order));                                                        \
+    } while (0)
 #define HARD_OK(st)                                                                           \
     do {                                                                                      \
         if ((st) != CH_OK)                                                                    \
