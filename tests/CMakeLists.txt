@@ -30,3 +30,4 @@ endif()
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FILE:chetayev_cli>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli PROPERTIES LABELS unit)
+include(${CMAKE_CURRENT_LIST_DIR}/peers.cmake)

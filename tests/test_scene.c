@@ -196,6 +196,98 @@ static void shipped_scenes_load(void **state)
     assert_non_null(strstr(err.message, "none.ini"));
 }
 
+/* Line ends and marks that editors write: CRLF, a UTF-8 byte-order mark, inline comments. Each
+ * reads the same scene as the plain text. */
+static void crlf_bom_and_inline_comments(void **state)
+{
+    (void)state;
+    static const char *const texts[] = {
+        "[body]\r\ninertia = 1.5 2.5 3.5\r\nmass = 2\r\n[integrator]\r\noutput_every = 7\r\n",
+        "\xEF\xBB\xBF[body]\ninertia = 1.5 2.5 3.5\nmass = 2\n[integrator]\noutput_every = 7\n",
+        "[body] ; the body\ninertia = 1.5 2.5 3.5 ; A B C\nmass = 2 ; kg\n[integrator]\n"
+        "output_every = 7 ; rows\n"};
+    for (int c = 0; c < 3; c++) {
+        ch_scene sc;
+        ch_error err = {0, ""};
+        ch_status st = ch_scene_parse(texts[c], "edit.ini", &sc, &err);
+        if (st)
+            print_error("case %d: %s\n", c, err.message);
+        assert_int_equal(st, CH_OK);
+        assert_true(sc.body.inertia[0] == 1.5 && sc.body.inertia[1] == 2.5 &&
+                    sc.body.inertia[2] == 3.5);
+        assert_true(sc.body.mass == 2.0);
+        assert_int_equal(sc.output_every, 7);
+    }
+    /* and the line numbers of errors count CRLF lines and the BOM's line as lines */
+    expect_error("[body]\r\ninertia = 1 2 3\r\ncolour = red\r\n", CH_EPARSE,
+                 "bad.ini:3: [body] colour", "unknown key");
+    expect_error("\xEF\xBB\xBF[body]\ninertia = 1 2 3\ncolour = red\n", CH_EPARSE,
+                 "bad.ini:3: [body] colour", "unknown key");
+}
+
+/* What inih would misread is refused, naming the line: an indented line (inih's multi-line
+ * mode would append it to the previous value: "mass: given twice" or a wrong value), a line
+ * beyond inih's 200-byte buffer (the rest would be read as a line of its own: a comment's tail
+ * could become a key), and more entries than the duplicate check holds. */
+static void misread_lines_are_refused(void **state)
+{
+    (void)state;
+    expect_error("[body]\ninertia = 1 2 3\n  mass = 2\n", CH_EPARSE, "bad.ini:3:", "indented");
+    expect_error("[body]\ninertia = 1 2\n  3\n", CH_EPARSE, "bad.ini:3:", "indented");
+    /* an indented comment stays a comment */
+    ch_scene sc;
+    assert_int_equal(ch_scene_parse("[body]\ninertia = 1 2 3\n   ; note\nmass = 2\n", "ok.ini",
+                                    &sc, NULL),
+                     CH_OK);
+    assert_true(sc.body.mass == 2.0);
+    /* a comment of 200 characters whose tail reads "mass = 5" */
+    char text[512];
+    int n = snprintf(text, sizeof text, "[body]\ninertia = 1 2 3\n; ");
+    memset(text + n, 'x', 200);
+    snprintf(text + n + 200, sizeof text - (size_t)n - 200, " mass = 5\n");
+    expect_error(text, CH_EPARSE, "bad.ini:3:", "longer than 198");
+    /* 198 characters still fit */
+    n = snprintf(text, sizeof text, "[body]\ninertia = 1 2 3\n;");
+    memset(text + n, 'x', 197);
+    snprintf(text + n + 197, sizeof text - (size_t)n - 197, "\nmass = 5\n");
+    assert_int_equal(ch_scene_parse(text, "ok.ini", &sc, NULL), CH_OK);
+    assert_true(sc.body.mass == 5.0);
+    /* 130 empty [gravity] headers, then a duplicate key: refused at the 129th entry (before,
+     * entries past 128 were not recorded: the duplicate passed, [body] read as missing) */
+    static char many[4096];
+    many[0] = '\0';
+    for (int i = 0; i < 130; i++)
+        strcat(many, "[gravity]\n");
+    strcat(many, "[body]\ninertia = 1 2 3\nmass = 2\nmass = 3\n");
+    expect_error(many, CH_EPARSE, "bad.ini:129:", "more than 128");
+    /* duplicates are still found among 128 entries */
+    many[0] = '\0';
+    for (int i = 0; i < 120; i++)
+        strcat(many, "[gravity]\n");
+    strcat(many, "[body]\ninertia = 1 2 3\nmass = 2\nmass = 3\n");
+    expect_error(many, CH_EPARSE, "bad.ini:123:", "given twice");
+}
+
+/* Edge values of the file and the run: an empty file, output_every = 0, a negative duration,
+ * a zero duration (valid: only the initial row). */
+static void empty_file_and_run_edges(void **state)
+{
+    (void)state;
+    expect_error("", CH_EPARSE, "bad.ini", "missing section [body]");
+    expect_error("\n\n; only comments\n", CH_EPARSE, "bad.ini", "missing section [body]");
+    expect_error("[body]\ninertia = 1 2 3\n[integrator]\noutput_every = 0\n", CH_EPARSE,
+                 "bad.ini:4: [integrator] output_every", ">= 1");
+    expect_error("[body]\ninertia = 1 2 3\n[integrator]\nduration = -1\n", CH_EPARSE,
+                 "bad.ini:4: [integrator] duration", "negative");
+    expect_error("[body]\ninertia = 1 2 3\n[integrator]\nduration = -0.0001\n", CH_EPARSE,
+                 "bad.ini:4: [integrator] duration", "negative");
+    ch_scene sc;
+    assert_int_equal(ch_scene_parse("[body]\ninertia = 1 2 3\n[integrator]\nduration = 0\n",
+                                    "ok.ini", &sc, NULL),
+                     CH_OK);
+    assert_true(sc.duration == 0.0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -207,6 +299,9 @@ int main(void)
         cmocka_unit_test(unknown_section_and_key),
         cmocka_unit_test(semantic_errors_name_their_key),
         cmocka_unit_test(shipped_scenes_load),
+        cmocka_unit_test(crlf_bom_and_inline_comments),
+        cmocka_unit_test(misread_lines_are_refused),
+        cmocka_unit_test(empty_file_and_run_edges),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -71,20 +71,38 @@ static void trim_copy(char *dst, size_t len, const char *begin, const char *end)
 }
 
 /* First pass: the line of each section header and each key (inih's syntax: ';' and '#'
- * start comment lines, '=' or ':' separates a key, '[' opens a section). */
-static void scan_lines(scene_parse *p, const char *text)
+ * start comment lines, '=' or ':' separates a key, '[' opens a section). Also rejects, naming
+ * the line, what inih would misread: a line longer than its buffer (the rest would be read as
+ * a line of its own), an indented line (read as the continuation of the previous value), and
+ * more entries than this table holds (duplicates past it would go unseen). A UTF-8 byte-order
+ * mark at the start is skipped, as inih skips it. */
+static ch_status scan_lines(scene_parse *p, const char *text)
 {
     char section[SCENE_NAME_LEN] = "";
     int line = 0;
     const char *s = text;
+    if ((unsigned char)s[0] == 0xEF && (unsigned char)s[1] == 0xBB && (unsigned char)s[2] == 0xBF)
+        s += 3;
     while (*s) {
         const char *eol = strchr(s, '\n');
         if (!eol)
             eol = s + strlen(s);
         line++;
+        /* inih reads at most INI_MAX_LINE - 1 bytes with the newline */
+        if (eol - s > INI_MAX_LINE - 2)
+            return ch_error_set(p->err, CH_EPARSE, "%s:%d: line longer than %d characters",
+                                p->name, line, INI_MAX_LINE - 2);
         const char *b = s;
         while (b < eol && isspace((unsigned char)*b))
             b++;
+        if (b > s && b < eol && *b != ';' && *b != '#')
+            return ch_error_set(p->err, CH_EPARSE,
+                                "%s:%d: indented line (continuation lines are not part of the "
+                                "scene format: remove the indentation)",
+                                p->name, line);
+        if (b < eol && *b != ';' && *b != '#' && p->n_entries == SCENE_MAX_ENTRIES)
+            return ch_error_set(p->err, CH_EPARSE, "%s:%d: more than %d section headers and keys",
+                                p->name, line, SCENE_MAX_ENTRIES);
         if (b < eol && *b == '[') {
             const char *close = memchr(b, ']', (size_t)(eol - b));
             if (close) {
@@ -109,6 +127,7 @@ static void scan_lines(scene_parse *p, const char *text)
         }
         s = *eol ? eol + 1 : eol;
     }
+    return CH_OK;
 }
 
 static scene_entry *find_entry(scene_parse *p, const char *section, const char *key)
@@ -376,9 +395,9 @@ ch_status ch_scene_parse(const char *text, const char *name, ch_scene *out, ch_e
     p->scene = &sc;
     p->name = name;
     p->err = err;
-    scan_lines(p, text);
+    p->status = scan_lines(p, text);
 
-    int rc = ini_parse_string(text, handler, p);
+    int rc = p->status ? 0 : ini_parse_string(text, handler, p);
     if (!p->status && rc > 0) {
         ch_error_set(err, CH_EPARSE, "%s:%d: malformed line (expected [section] or key = value)",
                      name, rc);
