@@ -44,13 +44,27 @@ static double roundoff_random(const ch_method *m, long steps, double per_step)
     return 4.0 * sqrt((double)steps) * (2.0 * HARD_EPS * sqrt(s) + tol);
 }
 
-/* The round-off bound asserted: the random walk, plus half an ulp per step for a computation
- * that repeats its rounding from step to step (a flow whose parameters are restored to the same
- * values each call, as the exact free-body piece restores |y|^2 and 2T, rounds the same way
- * every time): N eps / 2. Whether a run stayed within the random walk alone is reported. */
+/* Methods built on the exact free-body flow (split-exact and its compositions): that flow
+ * restores |y|^2 and 2T to the same values at each call and so rounds the same way every step,
+ * a bias of up to half an ulp per step in one direction (measured: the long-run energy trends
+ * of the split-exact compositions are 1e-10 ... 5e-10 at N = 1e7, beyond the random walk's
+ * 1.4e-11 ... 6e-11 and within N eps / 2 = 1.1e-9). No flag names that flow, so the family is
+ * named: a composition over split-exact carries its prefix (docs/design.md sec. 6.3). */
+static int repeats_its_rounding(const ch_method *m)
+{
+    return strncmp(m->name, "split-exact", 11) == 0;
+}
+
+/* The round-off bound asserted (docs/design.md sec. 6.3): the random walk for every method;
+ * plus N eps / 2 only for a method with the justified per-step bias above. A per-step bias of
+ * one ulp (N eps = 2.2e-9 at N = 1e7) exceeds the random walk (4 sqrt(N) 2 eps sqrt(s) =
+ * 5.6e-12 sqrt(s)) by two orders of magnitude for s <= 17, so it fails every long run of the
+ * other methods. When compensated summation lands (issue 16) the split-exact family's bias
+ * is expected to go, and this exception with it. */
 static double roundoff(const ch_method *m, long steps, double per_step)
 {
-    return roundoff_random(m, steps, per_step) + 0.5 * HARD_EPS * (double)steps;
+    double r = roundoff_random(m, steps, per_step);
+    return repeats_its_rounding(m) ? r + 0.5 * HARD_EPS * (double)steps : r;
 }
 
 /* The worst case of the same: when the motion is a steady rotation (a large-step run whose
@@ -200,13 +214,45 @@ static void assert_class_promises(const ch_method *m, const monitor *mo, const h
     }
 }
 
-/* At a step that resolves the motion (h |omega| <= 0.1) a method with bounded energy cannot
- * overflow: CH_ENONFINITE would be a defect. CH_ENOCONV stays the documented fallback of an
- * implicit solve (reported in the table). */
-static void assert_benign_step_status(const ch_method *m, ch_status st)
+/* Runs whose promise could not be checked because the case states why it cannot run (the
+ * reason is printed and the count reported at the end, never counted as a pass). */
+static int skipped_runs;
+
+/* Why an implicit method's solve may give up on a body: the stage equations' Jacobian
+ * d(y x I^-1 y)/dy has norm >= |y| / min(I), and the simplified-Newton iteration (Jacobian at
+ * the step start) or the fixed point contracts only while h times it stays below about 1. On
+ * the long rod (C = 1e-4) h |y| / C = 54 at h = 0.01. Returns that product when it exceeds 1
+ * for an implicit method, else 0 (no excuse). */
+static double solve_out_of_reach(const ch_method *m, const hard_body *b, double h)
 {
-    if (hard_keeps_energy(m) && st == CH_ENONFINITE)
-        HARD_OK(st);
+    if (m->flags & CH_METHOD_EXPLICIT)
+        return 0.0;
+    const double *I = b->scene.body.inertia, *y = b->y0;
+    double imin = fmin(I[0], fmin(I[1], I[2]));
+    double kappa = h * sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]) / imin;
+    return kappa > 1.0 ? kappa : 0.0;
+}
+
+/* A run whose method promises bounded energy (S, Q) must run to its end: at a step that
+ * resolves the motion CH_ENONFINITE is a defect and CH_ENOCONV (a solver giving up) is not a
+ * pass either, unless the body puts the solve out of reach (solve_out_of_reach). Returns 1 when
+ * the run is skipped with its reason printed. Methods without that promise may fail (their
+ * contract was checked on every step taken). */
+static int assert_run_completed(const ch_method *m, const hard_body *b, double h, ch_status st,
+                                const char *where)
+{
+    if (!st || !hard_keeps_energy(m))
+        return 0;
+    double kappa = solve_out_of_reach(m, b, h);
+    if (st == CH_ENOCONV && kappa > 0.0) {
+        skipped_runs++;
+        print_message("  skipped %s on %s: %s, h |y| / min I = %.0f > 1: the implicit solve "
+                      "is out of reach\n",
+                      m->name, where, status_word(st), kappa);
+        return 1;
+    }
+    HARD_OK(st);
+    return 0;
 }
 
 /* ---- near the separatrix --------------------------------------------------------------- */
@@ -452,8 +498,12 @@ static void extreme_body(int id, const char *scene, enum rounding model)
                 unsupported = 1;
                 break;
             }
-            if (st)
-                continue; /* a large step may fail (the contract was checked): no point */
+            if (st) {
+                /* a method promising bounded energy gives no point only for a stated reason;
+                 * the others may fail at a large step (the contract was checked) */
+                assert_run_completed(m, b, T / (double)n, st, scene);
+                continue;
+            }
             double e = state_error(run.x, run.y, ref.x, ref.y, yscale);
             smallest_err = e;
             /* points above 1e-2 are not small enough to be asymptotic; below the floor they
@@ -483,7 +533,7 @@ static void extreme_body(int id, const char *scene, enum rounding model)
         monitor_init(&mo, b, N, -1);
         hard_run run;
         ch_status st = hard_integrate(m, b, 0.01, N, monitor_hook, &mo, &run);
-        assert_benign_step_status(m, st); /* h |omega| <= 0.1 */
+        int skipped = assert_run_completed(m, b, 0.01, st, scene); /* h |omega| <= 0.1 */
         assert_class_promises(m, &mo, &run, ENERGY_NOT_CHECKED, model);
         char pt[24];
         if (npts >= 3)
@@ -491,7 +541,8 @@ static void extreme_body(int id, const char *scene, enum rounding model)
         else
             snprintf(pt, sizeof pt, "at floor");
         if (st)
-            hard_report_set(id, m, "%s; %s @ %ld", pt, status_word(st), run.failed_at);
+            hard_report_set(id, m, "%s; %s @ %ld%s", pt, status_word(st), run.failed_at,
+                            skipped ? " (skipped: solve out of reach)" : "");
         else
             hard_report_set(id, m, "%s; dH %.0e", pt, mo.energy);
         monitor_free(&mo);
@@ -647,7 +698,7 @@ static void chaotic(void **state)
             hard_report_set(CASE_CHAOTIC, m, "n/a");
             continue;
         }
-        assert_benign_step_status(m, st); /* h |omega| ~ 0.02 */
+        assert_run_completed(m, b, h, st, "chaotic_top.ini"); /* h |omega| ~ 0.02 */
         assert_class_promises(m, &c.mo, &run, ENERGY_HALVES, ROUNDING_RANDOM);
         if (st)
             hard_report_set(CASE_CHAOTIC, m, "%s @ step %ld", status_word(st), run.failed_at);
@@ -799,7 +850,7 @@ static void kovalevskaya(void **state)
             hard_report_set(CASE_KOVALEVSKAYA, m, "n/a");
             continue;
         }
-        assert_benign_step_status(m, st);
+        assert_run_completed(m, b, h, st, "kovalevskaya.ini");
         assert_class_promises(m, &mo, &run, ENERGY_TENTHS, ROUNDING_RANDOM);
         if (hard_symplectic(m)) {
             /* bounded: the last tenth's largest error is at most twice the first tenth's,
@@ -846,7 +897,7 @@ static void long_runs(void **state)
             monitor_free(&mo);
             continue;
         }
-        assert_benign_step_status(m, st); /* h |omega| ~ 0.02 */
+        assert_run_completed(m, b, h, st, "the long run"); /* h |omega| ~ 0.02 */
         assert_class_promises(m, &mo, &run, ENERGY_TENTHS, ROUNDING_RANDOM);
         if (st) {
             /* a method without bounded energy may blow up (the contract was checked) */
@@ -1067,6 +1118,7 @@ int main(int argc, char **argv)
         failed += cmocka_run_group_tests_name("hard", short_tests, NULL, NULL);
     if (want_long)
         failed += cmocka_run_group_tests_name("hard-long", long_tests, NULL, NULL);
+    printf("test_hard: %d run(s) skipped, each with its reason printed above\n", skipped_runs);
     if (report && !failed && hard_report_write(report, report_preamble) != 0) {
         fprintf(stderr, "test_hard: cannot write %s\n", report);
         return 1;
