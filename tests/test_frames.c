@@ -358,8 +358,19 @@ static void jacobi_integral_kept_in_steady_rotation(void **state)
             double early, late, v0[8];
             windows_of_deviation(me->name, &rb, x, y, CH_RB_ENERGY, &early, &late);
             ch_system_invariants(&rb.system, 0.0, x, y, v0);
-            /* rounding accumulated linearly over 10^4 steps of `stages` flows each */
-            double roundoff = 1e4 * me->stages * 2.2e-16 * (1.0 + fabs(v0[CH_RB_ENERGY]));
+            /* round-off over N = 10^4 steps of `stages` flows each (docs/design.md sec. 6.3),
+             * at the scale 1 + |E|: a random walk, 4 sqrt(N) (2 eps sqrt(stages) + solver
+             * tolerance 1e-15 of an implicit method), for a method that does not apply the
+             * frame's flow itself; a splitting applies the exact flow of the steady frame
+             * rotation, the same rotation every step, so its rounding repeats and adds
+             * coherently, N 2 eps stages (as test_hard's long rod; measured: the yoshida6
+             * compositions reach 1.5e-11 after 10^4 steps, ten times their first window) */
+            const double N = 1e4, scale = 1.0 + fabs(v0[CH_RB_ENERGY]);
+            double tol = (me->flags & CH_METHOD_EXPLICIT) ? 0.0 : 1e-15;
+            double roundoff = (me->needs & CH_NEED_PIECES)
+                                  ? N * 2.0 * 2.2e-16 * (double)me->stages
+                                  : 4.0 * sqrt(N) * (2.0 * 2.2e-16 * sqrt((double)me->stages) + tol);
+            roundoff *= scale;
             print_message("Jacobi integral, %s: %.2e over [0, 10], %.2e over [90, 100] "
                           "(round-off allowance %.1e)\n",
                           me->name, early, late, roundoff);
