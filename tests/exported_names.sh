@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Every symbol the library exports carries the ch_ prefix (DESIGN.md sec. 8): a private helper
+# Every symbol the library exports carries the ch_ prefix (docs/design.md sec. 8): a private helper
 # that lost its `static` fails here. Usage: exported_names.sh LIBRARY
 set -euo pipefail
 lib=$1

@@ -293,7 +293,7 @@ static void test_fused_strang(void **state)
     int used;
     double slope = bench_slope(5, h, err, 1e-12, 1.0, 0, &used);
     assert_int_equal(used, 5);
-    CH_ASSERT_ORDER(slope, 2.0); /* order 2, DESIGN.md sec. 6 */
+    CH_ASSERT_ORDER(slope, 2.0); /* order 2, docs/design.md sec. 6.2 */
 
     double s[7], inv0[8], inv[8];
     memcpy(s, x, sizeof x);

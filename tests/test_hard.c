@@ -85,7 +85,7 @@ static const char *status_word(ch_status st)
 /* ---- invariant monitor shared by the cases ------------------------------------------- */
 
 /* Largest invariant errors over a run, split into tenths for the boundedness criterion
- * (DESIGN.md sec. 6, issues 4 and 5: the maximum over the last tenth of the run is at most
+ * (docs/design.md sec. 6.3, issues 4 and 5: the maximum over the last tenth of the run is at most
  * twice that over the first tenth). */
 typedef struct monitor {
     hard_body *b;
@@ -178,7 +178,7 @@ static int monitor_hook(void *ctx, long i, double t, const double *x, const doub
  * ~140 time units on the near-spherical body), so short runs only report it. */
 enum energy_check {
     ENERGY_NOT_CHECKED,
-    ENERGY_TENTHS, /* last tenth <= 2 x first tenth (DESIGN.md sec. 6; runs of 1e6+ steps) */
+    ENERGY_TENTHS, /* last tenth <= 2 x first tenth (docs/design.md sec. 6.3; runs of 1e6+ steps) */
     ENERGY_HALVES  /* second half <= 2 x first half (chaotic runs: windows of 150 time units,
                       thirty Lyapunov times) */
 };
@@ -519,8 +519,8 @@ static void extreme_body(int id, const char *scene, enum rounding model)
             continue;
         }
         double p = ch_test_order_slope(npts, hv, ev, floor);
-        /* DESIGN.md sec. 6: the observed order is >= order - 0.3; a method too accurate to
-         * leave three points above the floor must have reached the floor */
+        /* docs/design.md sec. 6.2: the observed order is in [order - 0.3, order + 0.5]; a
+         * method too accurate to leave three points above the floor must have reached it */
         if (npts >= 3) {
             HARD_ORDER(p, m->order);
         } else {
@@ -1001,17 +1001,19 @@ static const char report_preamble[] =
     "On every step of every run the contract is asserted: a returned state is finite (never\n"
     "NaN), and a step that cannot be taken returns `CH_ENONFINITE` or `CH_ENOCONV` with a\n"
     "message and leaves (t, x, y) bit for bit as they were. At steps that resolve the motion a\n"
-    "method with bounded energy (S, Q) must not return `CH_ENONFINITE`; `CH_ENOCONV` is the\n"
-    "documented fallback of an implicit solve and is shown in the table.\n"
+    "method with bounded energy (S, Q) must run to the end: `CH_ENONFINITE` fails, and so does\n"
+    "`CH_ENOCONV` (a solver giving up is not a pass) unless the body puts the implicit solve out\n"
+    "of reach (h |y| / min I > 1: the stage equations' Jacobian has norm >= |y| / min I); such a\n"
+    "run is skipped with its reason printed and counted, and marked `(skipped: ...)` here.\n"
     "\n"
-    "Round-off bounds: an invariant kept exactly in exact arithmetic changes by at most ~2 eps\n"
-    "per group action, piece flow or stage (s per step, measured from the counters) plus an\n"
-    "implicit solve's tolerance (1e-15); unbiased errors add as a random walk whose maximum over\n"
-    "N steps stays below 4 sqrt(N) (2 eps sqrt(s) + tol) (probability of a chance excess < 1e-4,\n"
-    "Brouwer's law). A computation that repeats its rounding from step to step (a flow whose\n"
-    "parameters are restored to the same values at every call) may add half an ulp per step in\n"
-    "the same direction, so the asserted bound adds N eps / 2; a long run that needed it is marked\n"
-    "`(biased)` in the table.\n"
+    "Round-off bounds (docs/design.md sec. 6.3): an invariant kept exactly in exact arithmetic\n"
+    "changes by at most ~2 eps per group action, piece flow or stage (s per step, measured from\n"
+    "the counters) plus an implicit solve's tolerance (1e-15); unbiased errors add as a random\n"
+    "walk whose maximum over N steps stays below 4 sqrt(N) (2 eps sqrt(s) + tol) (probability of\n"
+    "a chance excess < 1e-4, Brouwer's law). That is the bound for every method, so a per-step\n"
+    "bias of one ulp fails a long run. Only the split-exact family, whose exact free-body flow\n"
+    "restores |y|^2 and 2T to the same values at every call and so repeats its rounding, gets N\n"
+    "eps / 2 more; a long run beyond the random walk is marked `(biased)` in the table.\n"
     "Where the motion is a steady rotation that repeats the same rounding every step (the\n"
     "spinning rod; large-step runs whose numerical damping leaves only a steady rotation) the\n"
     "errors add coherently, and the bound is N (2 eps s + tol).\n"
@@ -1099,8 +1101,8 @@ int main(int argc, char **argv)
                      "(rk4 as the control): largest |lambda|^2 - 1 (n), area error (a), energy "
                      "error (H), and `drifts` when the block-mean trend of the energy error "
                      "exceeds 5 standard errors plus round-off, `(biased)` when the trend or n "
-                     "exceeds the random walk of round-off (not Brouwer's law) but not the bound "
-                     "with N eps / 2. Asserted: n at round-off for G "
+                     "exceeds the random walk of round-off (not Brouwer's law; only the split-exact "
+                     "family may, within N eps / 2 more). Asserted: n at round-off for G "
                      "and Q, a for M, no trend for S and Q, at most linear growth for the "
                      "others, and that rk4 is seen to drift.");
     const struct CMUnitTest short_tests[] = {

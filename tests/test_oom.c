@@ -299,7 +299,7 @@ static void evaluations(void **state)
 }
 
 /* A stepper never allocates once created: a whole integration with every allocation failing
- * succeeds (DESIGN.md sec. 3: ch_step never allocates). */
+ * succeeds (docs/design.md sec. 3: ch_step never allocates). */
 static void steps_do_not_allocate(void **state)
 {
     (void)state;

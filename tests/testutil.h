@@ -50,7 +50,7 @@ void ch_test_linear_fit(int n, const double *x, const double *y, double *slope,
 /* Maximum absolute difference of two vectors. */
 double ch_test_max_diff(int n, const double *a, const double *b);
 
-/* The default asymmetric heavy top of DESIGN/bench: I = (1, 2, 3), r_c = (0, 0, 1), Mg = 1,
+/* The default asymmetric heavy top of docs/design.md and the bench: I = (1, 2, 3), r_c = (0, 0, 1), Mg = 1,
  * with its default initial state; rb must stay where it is (its system points into it). */
 void ch_test_heavy_top(ch_rigid_body *rb, double x[4], double y[3]);
 
