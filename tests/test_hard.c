@@ -431,10 +431,12 @@ static void fast_top(void **state)
             if (hard_keeps_energy(m) && st != CH_EUNSUPPORTED) {
                 /* the spin energy C r^2 / 2 is carried by every method's exact rotation; the
                  * error lives in the energy the nutation exchanges, a fraction (h w)^p of it
-                 * with w = |omega| the fastest rate and p the order, error constant <= 1;
-                 * p is capped at 2, as h w = 0.45 is outside the asymptotic regime of the
-                 * high orders */
-                const double bound = pow(hs[j] * wabs, m->order < 2 ? m->order : 2) * ex.vmax;
+                 * with w = |omega| the fastest rate and p the method's order (measured error
+                 * constants up to 1e-4 of it, split-lie's, where above round-off; before, p
+                 * was capped at 2, 6e7 times loose for order 8), plus the round-off random
+                 * walk of H (high orders reach it: kahanli8 at h w = 0.05, 2e-13 relative) */
+                const double bound = pow(hs[j] * wabs, m->order) * ex.vmax +
+                                     roundoff(m, n, run.ops) * mo.hscale;
                 HARD_OK(st);
                 HARD_LE(mo.energy, bound);
             }

@@ -18,8 +18,12 @@
 #define MAX_TREES 512
 #define MAX_STAGES 16
 
-/* Coefficients are rounded to double: each elementary weight is a sum of at most s^|t|
- * products of O(1) numbers, exact to a few hundred ulps for s^|t| <= 3^7. */
+/* Coefficients are rounded to double. Each elementary weight comes from the recursion
+ * Phi(t) = sum_i b_i prod_children (A Phi)_i: |t| <= 9 levels of sums over s stages, each
+ * adding about s eps max|a_ij| relative. Cooper-Verner (s = 11, max |a_ij| = 7.6): 9 x 11 x
+ * 7.6 x 2.2e-16 = 1.7e-13 in the worst case; measured at most 1.8e-16 there (order 8), and the
+ * sums of signed terms cancel far below the worst case; 1e-13 is 500x the measured defect and
+ * a violated condition is 1e-8 or more (below). */
 #define ORDER_TOL 1e-13
 /* A violated condition of order p + 1 differs from 1/gamma by far more than round-off. */
 #define VIOLATION 1e-8

@@ -186,7 +186,10 @@ static void test_lgvi_energy_bounded(void **state)
                   "last tenth %.3e\n",
                   first, last);
     CH_ASSERT_LE(last, 2.0 * first); /* the criterion for "bounded, not drifting" */
-    assert_true(first > 0.0);
+    /* the steps were taken: a second-order method's energy oscillates by C h^2 (measured
+     * 5e-5 at h = 0.01 in the long runs); a run that left H at round-off (1e-13) would pass
+     * the criterion above vacuously */
+    CH_ASSERT_LE(1e-7, first);
     ch_stepper_destroy(st);
     free(rb);
 }
@@ -399,7 +402,10 @@ static void test_lgvi_translations_is_verlet(void **state)
     /* central differences with step 1e-5 on O(1) quantities: truncation ~ 1e-10 */
     CH_ASSERT_LE(rep.eta, 1e-8);
     CH_ASSERT_LE(rep.XH, 1e-8);
-    CH_ASSERT_LE(rep.exp_action, 1e-8);
+    /* exp action against the check's RK4 of the flow (2000 steps, as test_lie_group's
+     * translations): truncation |xi|^5 / (120 2000^4) < 1e-15, so round-off, 2000 steps of
+     * eps (|x| + |xi|) <= 2 eps each; a wrong exp action errs by O(|xi|^2) */
+    CH_ASSERT_LE(rep.exp_action, 2000 * DBL_EPSILON * 2.0);
 
     const char *names[] = {"lgvi", "lgvi-generic"};
     for (int v = 0; v < 2; v++) {
@@ -523,7 +529,9 @@ static void test_lgvi_generic_affine_group(void **state)
     /* central differences with step 1e-5 on O(1) quantities: truncation ~ 1e-10 */
     CH_ASSERT_LE(rep.commutator, 1e-8);
     CH_ASSERT_LE(rep.XH, 1e-8);
-    CH_ASSERT_LE(rep.exp_action, 1e-8);
+    /* exp action against the check's RK4 (2000 steps): truncation < 1e-15 for |A xi| < 1,
+     * then round-off, 2000 steps of <= 2 eps (measured 4.9e-15) */
+    CH_ASSERT_LE(rep.exp_action, 2000 * DBL_EPSILON * 2.0);
 
     const double T = 2.0;
     double xr[2] = {x0[0], x0[1]}, yr[2] = {y0[0], y0[1]};
