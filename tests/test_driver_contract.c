@@ -85,6 +85,33 @@ static void chunked_integration_with_a_decimal_step(void **state)
     ch_stepper_destroy(b);
 }
 
+/* A span that is not a multiple of h: [0, 1] at h = 0.3 is three steps of 0.3 and a last one
+ * trimmed to 1 - 0.9, bit for bit the same as those four ch_step calls; backwards too. */
+static void the_last_step_is_trimmed_to_land_on_t1(void **state)
+{
+    (void)state;
+    for (int dir = 1; dir >= -1; dir -= 2) {
+        ch_rigid_body rb;
+        double x1[4], y1[3], x2[4], y2[3], t1 = 0.0;
+        ch_test_heavy_top(&rb, x1, y1);
+        memcpy(x2, x1, sizeof x2);
+        memcpy(y2, y1, sizeof y2);
+        ch_stepper *a = make(ch_method_find("rk4"), &rb), *b = make(ch_method_find("rk4"), &rb);
+        run_ok(a, &t1, dir * 1.0, 0.3, x1, y1, NULL);
+        const double hs[4] = {0.3, 0.3, 0.3, 1.0 - 3.0 * 0.3};
+        for (int i = 0; i < 4; i++) {
+            double tc = dir * (double)i * 0.3;
+            assert_int_equal(ch_step(b, &tc, dir * hs[i], x2, y2), CH_OK);
+        }
+        assert_true(t1 == dir * 1.0);
+        assert_true(ch_stepper_counters(a)->steps == 4);
+        assert_memory_equal(x1, x2, sizeof x1);
+        assert_memory_equal(y1, y2, sizeof y1);
+        ch_stepper_destroy(a);
+        ch_stepper_destroy(b);
+    }
+}
+
 /* Euler drifts off |lambda| = 1 far beyond the 1e-12 the driver validates: a continued
  * integration (the state this stepper returned) goes on and equals one call, while the same
  * state changed by one ulp is a new state, validated and refused with CH_ENOTUNIT. */
@@ -197,11 +224,15 @@ static void reset_repeats_a_run_bit_for_bit(void **state)
         memcpy(ya, y0, sizeof ya);
         run_ok(s, &t, 0.5, 0.05, xa, ya, NULL);
         const ch_counters first = *ch_stepper_counters(s);
-        /* a different run in between, so that history exists to forget */
+        /* a different run in between, so that history exists to forget: the same step
+         * (a warm start is rescaled by the step ratio) from a state spinning ten times
+         * faster, whose stale corrections are a bad start for the run after the reset */
         double xo[4], yo[3];
-        memcpy(xo, xa, sizeof xo);
-        memcpy(yo, ya, sizeof yo);
-        run_ok(s, &t, 1.3, 0.07, xo, yo, NULL);
+        memcpy(xo, x0, sizeof xo);
+        for (int j = 0; j < 3; j++)
+            yo[j] = 10.0 * y0[j];
+        t = 0.0;
+        run_ok(s, &t, 0.5, 0.05, xo, yo, NULL);
         ch_stepper_reset(s);
         const ch_counters *c = ch_stepper_counters(s);
         assert_true(c->steps == 0 && c->hamiltonian_evals == 0 && c->solver_iterations == 0 &&
@@ -332,6 +363,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(chunked_integration_equals_one_call),
         cmocka_unit_test(chunked_integration_with_a_decimal_step),
+        cmocka_unit_test(the_last_step_is_trimmed_to_land_on_t1),
         cmocka_unit_test(a_continued_state_is_not_revalidated),
         cmocka_unit_test(an_observer_stops_the_run),
         cmocka_unit_test(reset_repeats_a_run_bit_for_bit),
