@@ -30,3 +30,11 @@ add_test(NAME exported_names_fail COMMAND ${CMAKE_COMMAND} -DPROGRAM=bash
          -DEXIT=1 "-DMATCH=exported without the ch_ prefix:;\n  main\n"
          -P ${CMAKE_CURRENT_LIST_DIR}/expect_failure.cmake)
 set_tests_properties(exported_names_fail PROPERTIES LABELS unit)
+# Mutation testing (tests/mutate, docs/mutation.md): every mutation of tests/mutations.json must
+# be caught; it builds a copy of the tree, so it runs with the long tests (10-20 min on 2 cores).
+find_program(CH_PYTHON3 python3)
+if(CH_PYTHON3)
+  add_test(NAME mutation COMMAND ${CH_PYTHON3} ${CMAKE_CURRENT_LIST_DIR}/mutate
+           --work ${CMAKE_CURRENT_BINARY_DIR}/mutate)
+  set_tests_properties(mutation PROPERTIES LABELS long TIMEOUT 3600)
+endif()

@@ -146,6 +146,34 @@ static void a_continued_state_is_not_revalidated(void **state)
     ch_stepper_destroy(b);
 }
 
+/* The driver's constraint check is at 1e-12 (docs/design.md sec. 3): a quaternion scaled so
+ * that |lambda|^2 - 1 = 1e-10 is refused untouched, one at 1e-13 is integrated. */
+static void a_new_state_is_validated_at_1e_12(void **state)
+{
+    (void)state;
+    const double offsets[2] = {1e-10, 1e-13};
+    const ch_status expect[2] = {CH_ENOTUNIT, CH_OK};
+    for (int c = 0; c < 2; c++) {
+        ch_rigid_body rb;
+        double x[4], y[3], t = 0.0;
+        ch_test_heavy_top(&rb, x, y);
+        const double scale = sqrt(1.0 + offsets[c]);
+        for (int i = 0; i < 4; i++)
+            x[i] *= scale;
+        double n2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3];
+        CH_ASSERT_NEAR(n2 - 1.0, offsets[c], 1e-15); /* the offset made, to round-off */
+        double before[4];
+        memcpy(before, x, sizeof before);
+        ch_stepper *s = make(ch_method_find("rk4"), &rb);
+        assert_int_equal(ch_integrate(s, &t, 0.1, 0.01, x, y, NULL), expect[c]);
+        if (expect[c] != CH_OK) {
+            assert_memory_equal(before, x, sizeof before);
+            assert_true(t == 0.0);
+        }
+        ch_stepper_destroy(s);
+    }
+}
+
 /* ---- an observer stopping the run -------------------------------------------------------- */
 
 typedef struct stopper {
@@ -365,6 +393,7 @@ int main(void)
         cmocka_unit_test(chunked_integration_with_a_decimal_step),
         cmocka_unit_test(the_last_step_is_trimmed_to_land_on_t1),
         cmocka_unit_test(a_continued_state_is_not_revalidated),
+        cmocka_unit_test(a_new_state_is_validated_at_1e_12),
         cmocka_unit_test(an_observer_stops_the_run),
         cmocka_unit_test(reset_repeats_a_run_bit_for_bit),
         cmocka_unit_test(time_dependent_system_at_the_methods_order),
