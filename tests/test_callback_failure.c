@@ -159,11 +159,17 @@ static void every_call_of_a_step_fails(void **state)
     double x0[4], y0[3];
     failing_init(f, x0, y0);
     const double h = 0.01;
-    int tried = 0;
+    int tried = 0, unsupported = 0;
     for (int i = 0; i < ch_method_count(); i++) {
         const ch_method *m = ch_method_at(i);
-        if (!takes(m, f))
+        ch_error why = {0, ""};
+        if (ch_method_supports(m, &f->sys, &why) != CH_OK) {
+            /* named, and counted below: only a capability the system lacks excuses a method */
+            print_message("%-24s not run: %s\n", m->name, why.message);
+            unsupported++;
             continue;
+        }
+        assert_true(takes(m, f)); /* supported, so it must be created */
         double xr[4], yr[3];
         long calls = clean_step(m, f, x0, y0, h, xr, yr);
         assert_true(calls >= 1); /* a step uses the system */
@@ -199,7 +205,9 @@ static void every_call_of_a_step_fails(void **state)
                       m->name, calls);
         tried++;
     }
-    assert_true(tried >= 1);
+    /* coverage matches the registry (docs/design.md sec. 6.1) */
+    assert_int_equal(tried + unsupported, ch_method_count());
+    assert_true(tried > unsupported);
     test_free(f);
 }
 

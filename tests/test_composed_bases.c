@@ -56,6 +56,13 @@ static void orders_of_composed_bases(void **state)
         CH_ASSERT_ORDER(p, m->order); /* docs/design.md sec. 6.2 */
         tested++;
     }
+    /* coverage matches the registry: every composition flagged so whose base needs no pieces */
+    int expected = 0;
+    for (int i = 0; i < ch_method_count(); i++) {
+        const ch_method *m = ch_method_at(i);
+        expected += (m->flags & CH_METHOD_COMPOSITION) && !(m->needs & CH_NEED_PIECES);
+    }
+    assert_int_equal(tested, expected);
     assert_true(tested >= 2); /* lgvi-yoshida4 and gauss2-yoshida4 at least */
     assert_non_null(ch_method_find("lgvi-yoshida4"));
 }

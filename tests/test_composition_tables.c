@@ -149,7 +149,11 @@ static void composition_descriptors_are_consistent(void **state)
         assert_int_equal(cs->base->order, 2);
         assert_true(ch_method_find(m->name) == m);
     }
-    assert_true(count >= 16);
+    /* coverage matches the registry: every method flagged a composition was checked */
+    int flagged = 0;
+    for (int i = 0; i < ch_method_count(); i++)
+        flagged += (ch_method_at(i)->flags & CH_METHOD_COMPOSITION) != 0;
+    assert_int_equal(count, flagged);
 }
 
 int main(void)

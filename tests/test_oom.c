@@ -199,7 +199,9 @@ static void stepper_create_every_method(void **state)
             print_message("note: %s takes none of the shipped bodies\n", ch_method_at(i)->name);
         n_covered += covered[i];
     }
-    assert_true(n_covered >= 3);
+    /* coverage matches the registry (docs/design.md sec. 6.1): every method takes the default
+     * heavy top */
+    assert_int_equal(n_covered, ch_method_count());
     test_free(l);
 }
 
