@@ -363,13 +363,14 @@ static void jacobi_integral_kept_in_steady_rotation(void **state)
              * tolerance 1e-15 of an implicit method), for a method that does not apply the
              * frame's flow itself; a splitting applies the exact flow of the steady frame
              * rotation, the same rotation every step, so its rounding repeats and adds
-             * coherently, N 2 eps stages (as test_hard's long rod; measured: the yoshida6
-             * compositions reach 1.5e-11 after 10^4 steps, ten times their first window) */
+             * coherently, one ulp per stage and step: N eps stages (as test_hard's long rod;
+             * measured: the yoshida6 compositions reach 1.5e-11 after 10^4 steps, ten times
+             * their first window, within 1.5e-11 + 3 x their first window) */
             const double N = 1e4, scale = 1.0 + fabs(v0[CH_RB_ENERGY]);
             double tol = (me->flags & CH_METHOD_EXPLICIT) ? 0.0 : 1e-15;
             const double s_ = (double)me->stages;
             double roundoff = (me->needs & CH_NEED_PIECES)
-                                  ? N * 2.0 * 2.2e-16 * s_
+                                  ? N * 2.2e-16 * s_
                                   : 4.0 * sqrt(N) * (2.0 * 2.2e-16 * sqrt(s_) + tol);
             roundoff *= scale;
             print_message("Jacobi integral, %s: %.2e over [0, 10], %.2e over [90, 100] "
