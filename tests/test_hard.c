@@ -1103,9 +1103,9 @@ int main(int argc, char **argv)
                      "(rk4 as the control): largest |lambda|^2 - 1 (n), area error (a), energy "
                      "error (H), and `drifts` when the block-mean trend of the energy error "
                      "exceeds 5 standard errors plus round-off, `(biased)` when the trend or n "
-                     "exceeds the random walk of round-off (not Brouwer's law; only the split-exact "
-                     "family may, within N eps / 2 more). Asserted: n at round-off for G "
-                     "and Q, a for M, no trend for S and Q, at most linear growth for the "
+                     "exceeds the random walk of round-off (not Brouwer's law; only the "
+                     "split-exact family may, within N eps / 2 more). Asserted: n at round-off "
+                     "for G and Q, a for M, no trend for S and Q, at most linear growth for the "
                      "others, and that rk4 is seen to drift.");
     const struct CMUnitTest short_tests[] = {
         cmocka_unit_test(separatrix),  cmocka_unit_test(fast_top),

@@ -31,7 +31,7 @@ double ch_test_uniform(double lo, double hi);
 void ch_test_random_quaternion(double q[4]);
 
 /* Least-squares slope of log(err) against log(h) over the points whose error is above the
- * round-off floor `floor` (those below are dropped, docs/design.md sec. 6.2). Returns NaN when fewer
+ * round-off floor `floor` (dropped below it, docs/design.md sec. 6.2). Returns NaN when fewer
  * than three points remain. */
 double ch_test_order_slope(int n, const double *h, const double *err, double floor);
 
@@ -50,7 +50,7 @@ void ch_test_linear_fit(int n, const double *x, const double *y, double *slope,
 /* Maximum absolute difference of two vectors. */
 double ch_test_max_diff(int n, const double *a, const double *b);
 
-/* The default asymmetric heavy top of docs/design.md and the bench: I = (1, 2, 3), r_c = (0, 0, 1), Mg = 1,
+/* The default asymmetric heavy top (the bench's): I = (1, 2, 3), r_c = (0, 0, 1), Mg = 1,
  * with its default initial state; rb must stay where it is (its system points into it). */
 void ch_test_heavy_top(ch_rigid_body *rb, double x[4], double y[3]);
 
