@@ -1058,12 +1058,15 @@ int main(int argc, char **argv)
                      "`scenes/hard/fast_top.ini` over t = 9 at h = 0.001 / 0.003 / 0.009 (0.05 "
                      "/ 0.15 / 0.45 rad of spin per step): the largest relative energy error. "
                      "Asserted for S and Q: |dH| <= (h |omega|)^p x the energy the nutation "
-                     "exchanges (4.8e-3, from rk4 at h = 1e-4), p = min(order, 2).");
+                     "exchanges (4.8e-3, from rk4 at h = 1e-4), p the method's order, plus the "
+                     "round-off random walk of H.");
     hard_report_case(CASE_THIN_DISK, "thin disk",
                      "`scenes/hard/thin_disk.ini` (A + B = C within 1e-9): the observed order p "
                      "against rk4 at h = 2/65536 over t = 2, from h |omega0| = 0.2 down by "
-                     "factors sqrt(2), points between 1e-11 and 1e-2 (asserted p >= order - "
-                     "0.3; `at floor`: the error reached 1e-11 within three points), then the "
+                     "factors sqrt(2), points between 1e-11 and 1e-2 (asserted order - 0.3 <= p <= "
+                     "order + 0.5; `at floor`: the error reached 1e-11 within three points; a "
+                     "method with bounded energy may give no point only for a stated reason, "
+                     "printed and counted), then the "
                      "largest energy error dH over 10000 steps at h = 0.01 with the round-off "
                      "promises (G, M, Q, P) asserted.");
     hard_report_case(CASE_LONG_ROD, "long rod",
