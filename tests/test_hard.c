@@ -246,7 +246,7 @@ static int assert_run_completed(const ch_method *m, const hard_body *b, double h
     double kappa = solve_out_of_reach(m, b, h);
     if (st == CH_ENOCONV && kappa > 0.0) {
         skipped_runs++;
-        print_message("  skipped %s on %s: %s, h |y| / min I = %.0f > 1: the implicit solve "
+        print_message("  skipped %s on %s: %s, h |y| / min I = %.3g > 1: the implicit solve "
                       "is out of reach\n",
                       m->name, where, status_word(st), kappa);
         return 1;
