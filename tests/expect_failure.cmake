@@ -2,9 +2,8 @@
 # A negative control (a `_fail` twin, docs/design.md sec. 6.4) passes only when PROGRAM fails
 # for the reason it is there for: it exits with exactly EXIT (a cmocka program: the number of
 # failed tests; a crash or a signal never gives it) and its output matches every regular
-# expression in MATCH. WILL_FAIL alone would count a crash or a setup error as the expected
-# failure, and a FAIL_REGULAR_EXPRESSION under WILL_FAIL still passes a non-zero exit whose
-# output does not match.
+# expression in MATCH. Under WILL_FAIL, with or without FAIL_REGULAR_EXPRESSION, CTest passes
+# any non-zero exit, e.g. a setup error printing nothing expected (checked with CTest 3.25).
 cmake_minimum_required(VERSION 3.25)
 execute_process(COMMAND ${PROGRAM} ${ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out
                 ERROR_VARIABLE out)
