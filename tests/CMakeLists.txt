@@ -12,9 +12,12 @@ foreach(src ${CH_TEST_SOURCES})
   add_executable(${name} ${src})
   target_compile_options(${name} PRIVATE ${CH_WARNINGS})
   target_link_libraries(${name} PRIVATE ch_testutil)
-  add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT "CH_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
-                       LABELS unit)
+  # test_*_fail.c are negative controls, registered in labels.cmake through expect_failure.cmake
+  if(NOT name MATCHES "_fail$")
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "CH_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+                         LABELS unit)
+  endif()
 endforeach()
 include(${CMAKE_CURRENT_SOURCE_DIR}/labels.cmake OPTIONAL)
 
@@ -58,3 +61,4 @@ set_tests_properties(cli_input PROPERTIES LABELS unit)
 # test_model steps one shared system from two threads.
 find_package(Threads REQUIRED)
 target_link_libraries(test_model PRIVATE Threads::Threads)
+include(${CMAKE_CURRENT_LIST_DIR}/peers.cmake)

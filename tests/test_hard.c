@@ -44,13 +44,27 @@ static double roundoff_random(const ch_method *m, long steps, double per_step)
     return 4.0 * sqrt((double)steps) * (2.0 * HARD_EPS * sqrt(s) + tol);
 }
 
-/* The round-off bound asserted: the random walk, plus half an ulp per step for a computation
- * that repeats its rounding from step to step (a flow whose parameters are restored to the same
- * values each call, as the exact free-body piece restores |y|^2 and 2T, rounds the same way
- * every time): N eps / 2. Whether a run stayed within the random walk alone is reported. */
+/* Methods built on the exact free-body flow (split-exact and its compositions): that flow
+ * restores |y|^2 and 2T to the same values at each call and so rounds the same way every step,
+ * a bias of up to half an ulp per step in one direction (measured: the long-run energy trends
+ * of the split-exact compositions are 1e-10 ... 5e-10 at N = 1e7, beyond the random walk's
+ * 1.4e-11 ... 6e-11 and within N eps / 2 = 1.1e-9). No flag names that flow, so the family is
+ * named: a composition over split-exact carries its prefix (docs/design.md sec. 6.3). */
+static int repeats_its_rounding(const ch_method *m)
+{
+    return strncmp(m->name, "split-exact", 11) == 0;
+}
+
+/* The round-off bound asserted (docs/design.md sec. 6.3): the random walk for every method;
+ * plus N eps / 2 only for a method with the justified per-step bias above. A per-step bias of
+ * one ulp (N eps = 2.2e-9 at N = 1e7) exceeds the random walk (4 sqrt(N) 2 eps sqrt(s) =
+ * 5.6e-12 sqrt(s)) by two orders of magnitude for s <= 17, so it fails every long run of the
+ * other methods. When compensated summation lands (issue 16) the split-exact family's bias
+ * is expected to go, and this exception with it. */
 static double roundoff(const ch_method *m, long steps, double per_step)
 {
-    return roundoff_random(m, steps, per_step) + 0.5 * HARD_EPS * (double)steps;
+    double r = roundoff_random(m, steps, per_step);
+    return repeats_its_rounding(m) ? r + 0.5 * HARD_EPS * (double)steps : r;
 }
 
 /* The worst case of the same: when the motion is a steady rotation (a large-step run whose
@@ -71,7 +85,7 @@ static const char *status_word(ch_status st)
 /* ---- invariant monitor shared by the cases ------------------------------------------- */
 
 /* Largest invariant errors over a run, split into tenths for the boundedness criterion
- * (DESIGN.md sec. 6, issues 4 and 5: the maximum over the last tenth of the run is at most
+ * (docs/design.md sec. 6.3, issues 4 and 5: the maximum over the last tenth of the run is at most
  * twice that over the first tenth). */
 typedef struct monitor {
     hard_body *b;
@@ -164,7 +178,7 @@ static int monitor_hook(void *ctx, long i, double t, const double *x, const doub
  * ~140 time units on the near-spherical body), so short runs only report it. */
 enum energy_check {
     ENERGY_NOT_CHECKED,
-    ENERGY_TENTHS, /* last tenth <= 2 x first tenth (DESIGN.md sec. 6; runs of 1e6+ steps) */
+    ENERGY_TENTHS, /* last tenth <= 2 x first tenth (docs/design.md sec. 6.3; runs of 1e6+ steps) */
     ENERGY_HALVES  /* second half <= 2 x first half (chaotic runs: windows of 150 time units,
                       thirty Lyapunov times) */
 };
@@ -200,13 +214,45 @@ static void assert_class_promises(const ch_method *m, const monitor *mo, const h
     }
 }
 
-/* At a step that resolves the motion (h |omega| <= 0.1) a method with bounded energy cannot
- * overflow: CH_ENONFINITE would be a defect. CH_ENOCONV stays the documented fallback of an
- * implicit solve (reported in the table). */
-static void assert_benign_step_status(const ch_method *m, ch_status st)
+/* Runs whose promise could not be checked because the case states why it cannot run (the
+ * reason is printed and the count reported at the end, never counted as a pass). */
+static int skipped_runs;
+
+/* Why an implicit method's solve may give up on a body: the stage equations' Jacobian
+ * d(y x I^-1 y)/dy has norm >= |y| / min(I), and the simplified-Newton iteration (Jacobian at
+ * the step start) or the fixed point contracts only while h times it stays below about 1. On
+ * the long rod (C = 1e-4) h |y| / C = 54 at h = 0.01. Returns that product when it exceeds 1
+ * for an implicit method, else 0 (no excuse). */
+static double solve_out_of_reach(const ch_method *m, const hard_body *b, double h)
 {
-    if (hard_keeps_energy(m) && st == CH_ENONFINITE)
-        HARD_OK(st);
+    if (m->flags & CH_METHOD_EXPLICIT)
+        return 0.0;
+    const double *I = b->scene.body.inertia, *y = b->y0;
+    double imin = fmin(I[0], fmin(I[1], I[2]));
+    double kappa = h * sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]) / imin;
+    return kappa > 1.0 ? kappa : 0.0;
+}
+
+/* A run whose method promises bounded energy (S, Q) must run to its end: at a step that
+ * resolves the motion CH_ENONFINITE is a defect and CH_ENOCONV (a solver giving up) is not a
+ * pass either, unless the body puts the solve out of reach (solve_out_of_reach). Returns 1 when
+ * the run is skipped with its reason printed. Methods without that promise may fail (their
+ * contract was checked on every step taken). */
+static int assert_run_completed(const ch_method *m, const hard_body *b, double h, ch_status st,
+                                const char *where)
+{
+    if (!st || !hard_keeps_energy(m))
+        return 0;
+    double kappa = solve_out_of_reach(m, b, h);
+    if (st == CH_ENOCONV && kappa > 0.0) {
+        skipped_runs++;
+        print_message("  skipped %s on %s: %s, h |y| / min I = %.3g > 1: the implicit solve "
+                      "is out of reach\n",
+                      m->name, where, status_word(st), kappa);
+        return 1;
+    }
+    HARD_OK(st);
+    return 0;
 }
 
 /* ---- near the separatrix --------------------------------------------------------------- */
@@ -385,10 +431,12 @@ static void fast_top(void **state)
             if (hard_keeps_energy(m) && st != CH_EUNSUPPORTED) {
                 /* the spin energy C r^2 / 2 is carried by every method's exact rotation; the
                  * error lives in the energy the nutation exchanges, a fraction (h w)^p of it
-                 * with w = |omega| the fastest rate and p the order, error constant <= 1;
-                 * p is capped at 2, as h w = 0.45 is outside the asymptotic regime of the
-                 * high orders */
-                const double bound = pow(hs[j] * wabs, m->order < 2 ? m->order : 2) * ex.vmax;
+                 * with w = |omega| the fastest rate and p the method's order (measured error
+                 * constants up to 1e-4 of it, split-lie's, where above round-off; before, p
+                 * was capped at 2, 6e7 times loose for order 8), plus the round-off random
+                 * walk of H (high orders reach it: kahanli8 at h w = 0.05, 2e-13 relative) */
+                const double bound = pow(hs[j] * wabs, m->order) * ex.vmax +
+                                     roundoff(m, n, run.ops) * mo.hscale;
                 HARD_OK(st);
                 HARD_LE(mo.energy, bound);
             }
@@ -452,8 +500,12 @@ static void extreme_body(int id, const char *scene, enum rounding model)
                 unsupported = 1;
                 break;
             }
-            if (st)
-                continue; /* a large step may fail (the contract was checked): no point */
+            if (st) {
+                /* a method promising bounded energy gives no point only for a stated reason;
+                 * the others may fail at a large step (the contract was checked) */
+                assert_run_completed(m, b, T / (double)n, st, scene);
+                continue;
+            }
             double e = state_error(run.x, run.y, ref.x, ref.y, yscale);
             smallest_err = e;
             /* points above 1e-2 are not small enough to be asymptotic; below the floor they
@@ -469,10 +521,10 @@ static void extreme_body(int id, const char *scene, enum rounding model)
             continue;
         }
         double p = ch_test_order_slope(npts, hv, ev, floor);
-        /* DESIGN.md sec. 6: the observed order is >= order - 0.3; a method too accurate to
-         * leave three points above the floor must have reached the floor */
+        /* docs/design.md sec. 6.2: the observed order is in [order - 0.3, order + 0.5]; a
+         * method too accurate to leave three points above the floor must have reached it */
         if (npts >= 3) {
-            HARD_LE(m->order - 0.3, p);
+            HARD_ORDER(p, m->order);
         } else {
             HARD_LE(smallest_err, floor);
         }
@@ -483,7 +535,7 @@ static void extreme_body(int id, const char *scene, enum rounding model)
         monitor_init(&mo, b, N, -1);
         hard_run run;
         ch_status st = hard_integrate(m, b, 0.01, N, monitor_hook, &mo, &run);
-        assert_benign_step_status(m, st); /* h |omega| <= 0.1 */
+        int skipped = assert_run_completed(m, b, 0.01, st, scene); /* h |omega| <= 0.1 */
         assert_class_promises(m, &mo, &run, ENERGY_NOT_CHECKED, model);
         char pt[24];
         if (npts >= 3)
@@ -491,7 +543,8 @@ static void extreme_body(int id, const char *scene, enum rounding model)
         else
             snprintf(pt, sizeof pt, "at floor");
         if (st)
-            hard_report_set(id, m, "%s; %s @ %ld", pt, status_word(st), run.failed_at);
+            hard_report_set(id, m, "%s; %s @ %ld%s", pt, status_word(st), run.failed_at,
+                            skipped ? " (skipped: solve out of reach)" : "");
         else
             hard_report_set(id, m, "%s; dH %.0e", pt, mo.energy);
         monitor_free(&mo);
@@ -647,7 +700,7 @@ static void chaotic(void **state)
             hard_report_set(CASE_CHAOTIC, m, "n/a");
             continue;
         }
-        assert_benign_step_status(m, st); /* h |omega| ~ 0.02 */
+        assert_run_completed(m, b, h, st, "chaotic_top.ini"); /* h |omega| ~ 0.02 */
         assert_class_promises(m, &c.mo, &run, ENERGY_HALVES, ROUNDING_RANDOM);
         if (st)
             hard_report_set(CASE_CHAOTIC, m, "%s @ step %ld", status_word(st), run.failed_at);
@@ -799,7 +852,7 @@ static void kovalevskaya(void **state)
             hard_report_set(CASE_KOVALEVSKAYA, m, "n/a");
             continue;
         }
-        assert_benign_step_status(m, st);
+        assert_run_completed(m, b, h, st, "kovalevskaya.ini");
         assert_class_promises(m, &mo, &run, ENERGY_TENTHS, ROUNDING_RANDOM);
         if (hard_symplectic(m)) {
             /* bounded: the last tenth's largest error is at most twice the first tenth's,
@@ -846,7 +899,7 @@ static void long_runs(void **state)
             monitor_free(&mo);
             continue;
         }
-        assert_benign_step_status(m, st); /* h |omega| ~ 0.02 */
+        assert_run_completed(m, b, h, st, "the long run"); /* h |omega| ~ 0.02 */
         assert_class_promises(m, &mo, &run, ENERGY_TENTHS, ROUNDING_RANDOM);
         if (st) {
             /* a method without bounded energy may blow up (the contract was checked) */
@@ -950,17 +1003,19 @@ static const char report_preamble[] =
     "On every step of every run the contract is asserted: a returned state is finite (never\n"
     "NaN), and a step that cannot be taken returns `CH_ENONFINITE` or `CH_ENOCONV` with a\n"
     "message and leaves (t, x, y) bit for bit as they were. At steps that resolve the motion a\n"
-    "method with bounded energy (S, Q) must not return `CH_ENONFINITE`; `CH_ENOCONV` is the\n"
-    "documented fallback of an implicit solve and is shown in the table.\n"
+    "method with bounded energy (S, Q) must run to the end: `CH_ENONFINITE` fails, and so does\n"
+    "`CH_ENOCONV` (a solver giving up is not a pass) unless the body puts the implicit solve out\n"
+    "of reach (h |y| / min I > 1: the stage equations' Jacobian has norm >= |y| / min I); such a\n"
+    "run is skipped with its reason printed and counted, and marked `(skipped: ...)` here.\n"
     "\n"
-    "Round-off bounds: an invariant kept exactly in exact arithmetic changes by at most ~2 eps\n"
-    "per group action, piece flow or stage (s per step, measured from the counters) plus an\n"
-    "implicit solve's tolerance (1e-15); unbiased errors add as a random walk whose maximum over\n"
-    "N steps stays below 4 sqrt(N) (2 eps sqrt(s) + tol) (probability of a chance excess < 1e-4,\n"
-    "Brouwer's law). A computation that repeats its rounding from step to step (a flow whose\n"
-    "parameters are restored to the same values at every call) may add half an ulp per step in\n"
-    "the same direction, so the asserted bound adds N eps / 2; a long run that needed it is marked\n"
-    "`(biased)` in the table.\n"
+    "Round-off bounds (docs/design.md sec. 6.3): an invariant kept exactly in exact arithmetic\n"
+    "changes by at most ~2 eps per group action, piece flow or stage (s per step, measured from\n"
+    "the counters) plus an implicit solve's tolerance (1e-15); unbiased errors add as a random\n"
+    "walk whose maximum over N steps stays below 4 sqrt(N) (2 eps sqrt(s) + tol) (probability of\n"
+    "a chance excess < 1e-4, Brouwer's law). That is the bound for every method, so a per-step\n"
+    "bias of one ulp fails a long run. Only the split-exact family, whose exact free-body flow\n"
+    "restores |y|^2 and 2T to the same values at every call and so repeats its rounding, gets N\n"
+    "eps / 2 more; a long run beyond the random walk is marked `(biased)` in the table.\n"
     "Where the motion is a steady rotation that repeats the same rounding every step (the\n"
     "spinning rod; large-step runs whose numerical damping leaves only a steady rotation) the\n"
     "errors add coherently, and the bound is N (2 eps s + tol).\n"
@@ -1003,12 +1058,15 @@ int main(int argc, char **argv)
                      "`scenes/hard/fast_top.ini` over t = 9 at h = 0.001 / 0.003 / 0.009 (0.05 "
                      "/ 0.15 / 0.45 rad of spin per step): the largest relative energy error. "
                      "Asserted for S and Q: |dH| <= (h |omega|)^p x the energy the nutation "
-                     "exchanges (4.8e-3, from rk4 at h = 1e-4), p = min(order, 2).");
+                     "exchanges (4.8e-3, from rk4 at h = 1e-4), p the method's order, plus the "
+                     "round-off random walk of H.");
     hard_report_case(CASE_THIN_DISK, "thin disk",
                      "`scenes/hard/thin_disk.ini` (A + B = C within 1e-9): the observed order p "
                      "against rk4 at h = 2/65536 over t = 2, from h |omega0| = 0.2 down by "
-                     "factors sqrt(2), points between 1e-11 and 1e-2 (asserted p >= order - "
-                     "0.3; `at floor`: the error reached 1e-11 within three points), then the "
+                     "factors sqrt(2), points between 1e-11 and 1e-2 (asserted order - 0.3 <= p <= "
+                     "order + 0.5; `at floor`: the error reached 1e-11 within three points; a "
+                     "method with bounded energy may give no point only for a stated reason, "
+                     "printed and counted), then the "
                      "largest energy error dH over 10000 steps at h = 0.01 with the round-off "
                      "promises (G, M, Q, P) asserted.");
     hard_report_case(CASE_LONG_ROD, "long rod",
@@ -1048,9 +1106,9 @@ int main(int argc, char **argv)
                      "(rk4 as the control): largest |lambda|^2 - 1 (n), area error (a), energy "
                      "error (H), and `drifts` when the block-mean trend of the energy error "
                      "exceeds 5 standard errors plus round-off, `(biased)` when the trend or n "
-                     "exceeds the random walk of round-off (not Brouwer's law) but not the bound "
-                     "with N eps / 2. Asserted: n at round-off for G "
-                     "and Q, a for M, no trend for S and Q, at most linear growth for the "
+                     "exceeds the random walk of round-off (not Brouwer's law; only the "
+                     "split-exact family may, within N eps / 2 more). Asserted: n at round-off "
+                     "for G and Q, a for M, no trend for S and Q, at most linear growth for the "
                      "others, and that rk4 is seen to drift.");
     const struct CMUnitTest short_tests[] = {
         cmocka_unit_test(separatrix),  cmocka_unit_test(fast_top),
@@ -1067,6 +1125,7 @@ int main(int argc, char **argv)
         failed += cmocka_run_group_tests_name("hard", short_tests, NULL, NULL);
     if (want_long)
         failed += cmocka_run_group_tests_name("hard-long", long_tests, NULL, NULL);
+    printf("test_hard: %d run(s) skipped, each with its reason printed above\n", skipped_runs);
     if (report && !failed && hard_report_write(report, report_preamble) != 0) {
         fprintf(stderr, "test_hard: cannot write %s\n", report);
         return 1;

@@ -198,7 +198,9 @@ static void stepper_create_every_method(void **state)
             print_message("note: %s takes none of the shipped bodies\n", ch_method_at(i)->name);
         n_covered += covered[i];
     }
-    assert_true(n_covered >= 3);
+    /* coverage matches the registry (docs/design.md sec. 6.1): every method takes the default
+     * heavy top */
+    assert_int_equal(n_covered, ch_method_count());
     test_free(l);
 }
 
@@ -298,7 +300,7 @@ static void evaluations(void **state)
 }
 
 /* A stepper never allocates once created: a whole integration with every allocation failing
- * succeeds (DESIGN.md sec. 3: ch_step never allocates). */
+ * succeeds (docs/design.md sec. 3: ch_step never allocates). */
 static void steps_do_not_allocate(void **state)
 {
     (void)state;

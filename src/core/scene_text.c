@@ -87,26 +87,40 @@ static scene_entry *find(const ch_scene_text *s, const char *section, const char
 }
 
 /* First pass: the line of each section header and each key (inih's syntax: ';' and '#'
- * start comment lines, '=' or ':' separates a key, '[' opens a section). */
-static int scan_lines(ch_scene_text *s, const char *text)
+ * start comment lines, '=' or ':' separates a key, '[' opens a section). Also rejects, naming
+ * the line, what inih would misread: a line longer than its buffer (the rest would be read as
+ * a line of its own) and an indented line (read as the continuation of the previous value).
+ * A UTF-8 byte-order mark at the start is skipped, as inih skips it. */
+static ch_status scan_lines(ch_scene_text *s, const char *text, ch_error *err)
 {
     char section[NAME_LEN] = "";
     int line = 0;
     const char *p = text;
+    if ((unsigned char)p[0] == 0xEF && (unsigned char)p[1] == 0xBB && (unsigned char)p[2] == 0xBF)
+        p += 3;
     while (*p) {
         const char *eol = strchr(p, '\n');
         if (!eol)
             eol = p + strlen(p);
         line++;
+        /* inih reads at most INI_MAX_LINE - 1 bytes with the newline */
+        if (eol - p > INI_MAX_LINE - 2)
+            return ch_error_set(err, CH_EPARSE, "%s:%d: line longer than %d characters",
+                                s->name, line, INI_MAX_LINE - 2);
         const char *b = p;
         while (b < eol && isspace((unsigned char)*b))
             b++;
+        if (b > p && b < eol && *b != ';' && *b != '#')
+            return ch_error_set(err, CH_EPARSE,
+                                "%s:%d: indented line (continuation lines are not part of the "
+                                "scene format: remove the indentation)",
+                                s->name, line);
         if (b < eol && *b == '[') {
             const char *close = memchr(b, ']', (size_t)(eol - b));
             if (close) {
                 trim_copy(section, sizeof section, b + 1, close);
                 if (!push(s, section, "", line))
-                    return 0;
+                    return ch_error_set(err, CH_ENOMEM, "out of memory reading %s", s->name);
             }
         } else if (b < eol && *b != ';' && *b != '#' && b == p) {
             const char *sep = b;
@@ -116,12 +130,12 @@ static int scan_lines(ch_scene_text *s, const char *text)
                 char key[NAME_LEN];
                 trim_copy(key, sizeof key, b, sep);
                 if (!push(s, section, key, line))
-                    return 0;
+                    return ch_error_set(err, CH_ENOMEM, "out of memory reading %s", s->name);
             }
         }
         p = *eol ? eol + 1 : eol;
     }
-    return 1;
+    return CH_OK;
 }
 
 typedef struct parse_state {
@@ -174,9 +188,10 @@ ch_status ch_scene_text_parse(const char *text, const char *name, ch_scene_text 
     if (!s)
         return ch_error_set(err, CH_ENOMEM, "out of memory reading %s", name);
     snprintf(s->name, sizeof s->name, "%s", name);
-    if (!scan_lines(s, text)) {
+    ch_status scanned = scan_lines(s, text, err);
+    if (scanned) {
         ch_scene_text_free(s);
-        return ch_error_set(err, CH_ENOMEM, "out of memory reading %s", name);
+        return scanned;
     }
     parse_state ps = {s, err, CH_OK};
     int rc = ini_parse_string(text, handler, &ps);
