@@ -29,11 +29,17 @@ extern "C" {
 
 /* ---- scene text --------------------------------------------------------------------------- */
 
+/* Longest scene line, in characters before its '\n' (a '\r' counts): inih reads at most
+ * INI_MAX_LINE - 2 = 198 at once, and a longer line is refused (CH_EPARSE at file:line) rather
+ * than read in pieces. */
+#define CH_SCENE_MAX_LINE 198
+
 /* A scene as text: INI sections and keys with their values and lines (inih's syntax). */
 typedef struct ch_scene_text ch_scene_text;
 
 /* Reads scene text; `name` stands for the file name in messages (NULL: "<scene>"). Rejects
- * malformed lines, keys outside a section and keys given twice, at file:line. */
+ * malformed lines, lines longer than CH_SCENE_MAX_LINE, keys outside a section and keys given
+ * twice, at file:line. A UTF-8 byte-order mark at the start is skipped. */
 ch_status ch_scene_text_parse(const char *text, const char *name, ch_scene_text **out,
                               ch_error *err);
 

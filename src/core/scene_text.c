@@ -87,17 +87,27 @@ static scene_entry *find(const ch_scene_text *s, const char *section, const char
 }
 
 /* First pass: the line of each section header and each key (inih's syntax: ';' and '#'
- * start comment lines, '=' or ':' separates a key, '[' opens a section). */
-static int scan_lines(ch_scene_text *s, const char *text)
+ * start comment lines, '=' or ':' separates a key, '[' opens a section, a UTF-8 byte-order
+ * mark before the first line is skipped). A line longer than inih's buffer is refused here:
+ * inih would read its rest as a further line (a stray key, a continuation of the value or a
+ * malformed line, and every later line number one off). */
+static ch_status scan_lines(ch_scene_text *s, const char *text, ch_error *err)
 {
     char section[NAME_LEN] = "";
     int line = 0;
     const char *p = text;
+    if (!strncmp(p, "\xef\xbb\xbf", 3))
+        p += 3;
     while (*p) {
         const char *eol = strchr(p, '\n');
         if (!eol)
             eol = p + strlen(p);
         line++;
+        if (eol - p > CH_SCENE_MAX_LINE)
+            return ch_error_set(err, CH_EPARSE,
+                                "%s:%d: line longer than %d characters (%ld); split the value "
+                                "or shorten the comment",
+                                s->name, line, CH_SCENE_MAX_LINE, (long)(eol - p));
         const char *b = p;
         while (b < eol && isspace((unsigned char)*b))
             b++;
@@ -106,7 +116,7 @@ static int scan_lines(ch_scene_text *s, const char *text)
             if (close) {
                 trim_copy(section, sizeof section, b + 1, close);
                 if (!push(s, section, "", line))
-                    return 0;
+                    return CH_ENOMEM;
             }
         } else if (b < eol && *b != ';' && *b != '#' && b == p) {
             const char *sep = b;
@@ -116,12 +126,12 @@ static int scan_lines(ch_scene_text *s, const char *text)
                 char key[NAME_LEN];
                 trim_copy(key, sizeof key, b, sep);
                 if (!push(s, section, key, line))
-                    return 0;
+                    return CH_ENOMEM;
             }
         }
         p = *eol ? eol + 1 : eol;
     }
-    return 1;
+    return CH_OK;
 }
 
 typedef struct parse_state {
@@ -174,9 +184,12 @@ ch_status ch_scene_text_parse(const char *text, const char *name, ch_scene_text 
     if (!s)
         return ch_error_set(err, CH_ENOMEM, "out of memory reading %s", name);
     snprintf(s->name, sizeof s->name, "%s", name);
-    if (!scan_lines(s, text)) {
+    ch_status scanned = scan_lines(s, text, err);
+    if (scanned) {
         ch_scene_text_free(s);
-        return ch_error_set(err, CH_ENOMEM, "out of memory reading %s", name);
+        return scanned == CH_ENOMEM
+                   ? ch_error_set(err, CH_ENOMEM, "out of memory reading %s", name)
+                   : scanned;
     }
     parse_state ps = {s, err, CH_OK};
     int rc = ini_parse_string(text, handler, &ps);
