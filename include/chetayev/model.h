@@ -192,11 +192,12 @@ ch_status ch_model_override(ch_scene_text *scene, const char *assignment, ch_err
  * nothing to free. */
 ch_status ch_model_build(const ch_scene_text *scene, ch_model_instance *inst, ch_error *err);
 
-/* ch_scene_text_load, the overrides in order, ch_model_build. */
+/* ch_scene_text_load, the overrides in order, ch_model_build. overrides may be NULL only with
+ * n_overrides = 0 (otherwise CH_ENULL; a negative count is CH_EINVAL). */
 ch_status ch_model_load(const char *path, const char *const *overrides, int n_overrides,
                         ch_model_instance *inst, ch_error *err);
 
-/* ch_scene_text_parse, the overrides in order, ch_model_build. */
+/* ch_scene_text_parse, the overrides in order, ch_model_build (overrides as ch_model_load). */
 ch_status ch_model_parse(const char *text, const char *name, const char *const *overrides,
                          int n_overrides, ch_model_instance *inst, ch_error *err);
 

@@ -177,6 +177,10 @@ static ch_status apply(ch_scene_text *scene, const char *const *overrides, int n
                        ch_model_instance *inst, ch_error *err)
 {
     ch_status st = CH_OK;
+    if (n < 0)
+        st = ch_error_set(err, CH_EINVAL, "n_overrides = %d is negative", n);
+    else if (n > 0 && !overrides)
+        st = ch_error_set(err, CH_ENULL, "overrides is NULL with n_overrides = %d", n);
     for (int i = 0; i < n && !st; i++)
         st = ch_model_override(scene, overrides[i], err);
     if (!st)
