@@ -1,6 +1,6 @@
 /* The model API's arguments as a user may get them wrong: an override list that is NULL with a
  * positive count, or a negative count, is a status and a message, not a crash or a silent
- * success, and the instance holds nothing to free. */
+ * success, and the instance holds nothing to free; a start out of range is refused at build. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -42,10 +42,28 @@ static void override_list_arguments(void **state)
     ch_model_instance_free(&inst);
 }
 
+/* Every value finite and in its own range, but the start's energy overflows (|omega| = 1e200:
+ * I omega^2 / 2 = 1e400): refused when built, naming the column, not at the first step. */
+static void start_out_of_range(void **state)
+{
+    (void)state;
+    ch_model_instance inst;
+    ch_error err;
+    const char *text = "[body]\ninertia = 1 2 3\n[initial]\nangular_velocity = 1e200 0 0\n";
+    assert_int_equal(ch_model_parse(text, "huge.ini", NULL, 0, &inst, &err), CH_ENONFINITE);
+    assert_non_null(strstr(err.message, "huge.ini: at the start energy = inf"));
+    assert_null(inst.data);
+    /* 1e150 squares to 1e300, still a number: built */
+    const char *big = "[body]\ninertia = 1 2 3\n[initial]\nangular_velocity = 1e150 0 0\n";
+    assert_int_equal(ch_model_parse(big, "big.ini", NULL, 0, &inst, &err), CH_OK);
+    ch_model_instance_free(&inst);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(override_list_arguments),
+        cmocka_unit_test(start_out_of_range),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -188,8 +188,9 @@ const ch_model *ch_model_at(int i);
 ch_status ch_model_override(ch_scene_text *scene, const char *assignment, ch_error *err);
 
 /* Builds the scene's model: checks every section and key against the model's (unknown ones are
- * errors at file:line), reads [integrator], then the model's build. On failure inst holds
- * nothing to free. */
+ * errors at file:line), reads [integrator], then the model's build, and refuses a start whose
+ * CSV row is not finite (CH_ENONFINITE naming the column, e.g. an energy that overflows). On
+ * failure inst holds nothing to free. */
 ch_status ch_model_build(const ch_scene_text *scene, ch_model_instance *inst, ch_error *err);
 
 /* ch_scene_text_load, the overrides in order, ch_model_build. overrides may be NULL only with

@@ -1,5 +1,6 @@
 /* The model registry and the generic path from a scene to a built model: key checking,
  * overrides, [integrator], then the model's own build. */
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -146,6 +147,24 @@ ch_status ch_model_override(ch_scene_text *scene, const char *assignment, ch_err
     return ch_scene_text_put(scene, section, key, value, err);
 }
 
+/* A start whose CSV row is not finite (values each in range whose energy overflows, e.g. an
+ * angular velocity of 1e200) would fail at the first step with no word of the scene: refuse it
+ * here, naming the column. */
+static ch_status start_in_range(const ch_scene_text *scene, const ch_model_instance *inst,
+                                ch_error *err)
+{
+    double values[CH_MODEL_MAX_COLUMNS];
+    if (ch_model_row(inst, inst->t0, inst->x0, inst->y0, values))
+        return ch_error_set(err, CH_ECALLBACK, "%s: the %s model's row failed at the start",
+                            ch_scene_text_name(scene), inst->model->name);
+    for (int i = 0; i < inst->n_columns; i++)
+        if (!isfinite(values[i]))
+            return ch_error_set(err, CH_ENONFINITE,
+                                "%s: at the start %s = %g: a scene value is out of range",
+                                ch_scene_text_name(scene), inst->columns[i], values[i]);
+    return CH_OK;
+}
+
 ch_status ch_model_build(const ch_scene_text *scene, ch_model_instance *inst, ch_error *err)
 {
     if (!scene || !inst)
@@ -162,6 +181,8 @@ ch_status ch_model_build(const ch_scene_text *scene, ch_model_instance *inst, ch
     ch_run_settings run = inst->run;
     inst->model = m;
     st = m->build(scene, inst, err);
+    if (!st)
+        st = start_in_range(scene, inst, err);
     if (st) {
         if (inst->data && m->destroy)
             m->destroy(inst->data);
