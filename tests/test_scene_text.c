@@ -58,11 +58,40 @@ static void long_lines(void **state)
     ch_scene_text_free(t);
 }
 
+/* A key or section name longer than the reader holds is refused at its line; it used to be cut
+ * and then reported as "(override body.kkk...)" with no line. The longest that fits is read. */
+static void long_names(void **state)
+{
+    (void)state;
+    char name[64], text[256];
+    memset(name, 'k', sizeof name - 1);
+    name[sizeof name - 1] = '\0';
+    const char *forms[2] = {"[body]\ninertia = 1 2 3\n%s = 1\n", "[body]\n[%s]\nx = 1\n"};
+    const char *said[2] = {"long.ini:3: key name", "long.ini:2: section name"};
+    for (int f = 0; f < 2; f++) {
+        snprintf(text, sizeof text, forms[f], name);
+        ch_scene_text *t = NULL;
+        ch_error err;
+        assert_int_equal(ch_scene_text_parse(text, "long.ini", &t, &err), CH_EPARSE);
+        assert_null(t);
+        assert_non_null(strstr(err.message, said[f]));
+        assert_non_null(strstr(err.message, "longer than 47"));
+    }
+    name[47] = '\0';
+    snprintf(text, sizeof text, forms[0], name);
+    ch_scene_text *t = NULL;
+    ch_error err;
+    assert_int_equal(ch_scene_text_parse(text, "fits.ini", &t, &err), CH_OK);
+    assert_int_equal(ch_scene_text_line(t, "body", name), 3);
+    ch_scene_text_free(t);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(byte_order_mark),
         cmocka_unit_test(long_lines),
+        cmocka_unit_test(long_names),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

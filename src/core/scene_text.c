@@ -32,17 +32,19 @@ struct ch_scene_text {
     int n, cap;
 };
 
-static void trim_copy(char *dst, size_t len, const char *begin, const char *end)
+/* Copies [begin, end) without surrounding blanks, cut to len - 1; returns the uncut length. */
+static size_t trim_copy(char *dst, size_t len, const char *begin, const char *end)
 {
     while (begin < end && isspace((unsigned char)*begin))
         begin++;
     while (end > begin && isspace((unsigned char)end[-1]))
         end--;
-    size_t n = (size_t)(end - begin);
+    size_t n = (size_t)(end - begin), whole = n;
     if (n >= len)
         n = len - 1;
     memcpy(dst, begin, n);
     dst[n] = '\0';
+    return whole;
 }
 
 static char *dup_string(const char *s)
@@ -86,6 +88,15 @@ static scene_entry *find(const ch_scene_text *s, const char *section, const char
     return NULL;
 }
 
+/* A section or key name the entries cannot hold whole: cut, it would be matched to no line and
+ * reported as an override. No model's name is this long. */
+static ch_status long_name(const ch_scene_text *s, int line, const char *what, const char *cut,
+                           ch_error *err)
+{
+    return ch_error_set(err, CH_EPARSE, "%s:%d: %s name '%s...' longer than %d characters",
+                        s->name, line, what, cut, NAME_LEN - 1);
+}
+
 /* First pass: the line of each section header and each key (inih's syntax: ';' and '#'
  * start comment lines, '=' or ':' separates a key, '[' opens a section, a UTF-8 byte-order
  * mark before the first line is skipped). A line longer than inih's buffer is refused here:
@@ -114,7 +125,8 @@ static ch_status scan_lines(ch_scene_text *s, const char *text, ch_error *err)
         if (b < eol && *b == '[') {
             const char *close = memchr(b, ']', (size_t)(eol - b));
             if (close) {
-                trim_copy(section, sizeof section, b + 1, close);
+                if (trim_copy(section, sizeof section, b + 1, close) >= sizeof section)
+                    return long_name(s, line, "section", section, err);
                 if (!push(s, section, "", line))
                     return CH_ENOMEM;
             }
@@ -124,7 +136,8 @@ static ch_status scan_lines(ch_scene_text *s, const char *text, ch_error *err)
                 sep++;
             if (sep < eol) {
                 char key[NAME_LEN];
-                trim_copy(key, sizeof key, b, sep);
+                if (trim_copy(key, sizeof key, b, sep) >= sizeof key)
+                    return long_name(s, line, "key", key, err);
                 if (!push(s, section, key, line))
                     return CH_ENOMEM;
             }
