@@ -58,3 +58,8 @@ set_tests_properties(cli_input PROPERTIES LABELS unit)
 # test_model steps one shared system from two threads.
 find_package(Threads REQUIRED)
 target_link_libraries(test_model PRIVATE Threads::Threads)
+
+# `chetayev models NAME` prints every key's documentation in one column.
+add_test(NAME cli_models_columns COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_models_columns.sh
+         $<TARGET_FILE:chetayev_cli>)
+set_tests_properties(cli_models_columns PROPERTIES LABELS unit)

@@ -6,10 +6,14 @@
 #include "chetayev/chetayev.h"
 #include "cli.h"
 
+/* One key a line, the docs in one column whatever the section's length. */
 static void print_keys(const ch_model_key *k)
 {
-    for (; k && k->section; k++)
-        printf("  [%s] %-26s %s\n", k->section, k->key, k->doc);
+    for (; k && k->section; k++) {
+        char name[128];
+        snprintf(name, sizeof name, "[%s] %s", k->section, k->key);
+        printf("  %-40s %s\n", name, k->doc);
+    }
 }
 
 int ch_cli_models(int argc, char **argv)
