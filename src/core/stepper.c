@@ -195,11 +195,17 @@ static ch_status check_structure_needs(const ch_method *m, const ch_system *sys,
         sx = ch_system_check_kinds(sys, 0.0, x, y, CH_CHECK_EXP, 1, CREATE_FLOW_STEPS, &rx, &e);
     if (sc == CH_ENOMEM || sx == CH_ENOMEM)
         return ch_error_set(err, CH_ENOMEM, "out of memory checking %s for %s", sname, m->name);
+    /* a callback's failure, not a missing capability: the probe is off the constraints unless
+     * the system projects, and a callback may rightly refuse such a state */
     if ((sc && sc != CH_ECHECK) || (sx && sx != CH_ECHECK))
-        return ch_error_set(err, CH_EUNSUPPORTED,
+        return ch_error_set(err, (sc && sc != CH_ECHECK) ? sc : sx,
                             "%s needs its operators checked, but a callback of %s failed at "
-                            "the probe state",
-                            m->name, sname);
+                            "the probe state%s",
+                            m->name, sname,
+                            sys->n_constraints && !sys->project
+                                ? " (generic values, off the constraints: give the system a "
+                                  "project callback to move the probe onto them)"
+                                : "");
     if (sc == CH_ECHECK)
         return ch_error_set(err, CH_EUNSUPPORTED,
                             "%s needs [X_r, X_s] = c_rs^m X_m (a Lie-algebra action); %s's "
