@@ -48,10 +48,33 @@ static void off_manifold_probe(void **state)
     ch_stepper_destroy(st);
 }
 
+static int failing_project(void *ctx, double *x)
+{
+    (void)ctx, (void)x;
+    return 1;
+}
+
+/* A projection that fails at the probe is the projection's failure too. */
+static void failing_projection(void **state)
+{
+    (void)state;
+    ch_rigid_body rb;
+    double x[4], y[3];
+    ch_test_heavy_top(&rb, x, y);
+    ch_system sys = rb.system;
+    sys.project = failing_project;
+    ch_stepper *st = NULL;
+    ch_error err;
+    assert_int_equal(ch_stepper_create_by_name("cf4", &sys, &st, &err), CH_ECALLBACK);
+    assert_null(st);
+    assert_non_null(strstr(err.message, "projection failed"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(off_manifold_probe),
+        cmocka_unit_test(failing_projection),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

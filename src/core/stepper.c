@@ -179,8 +179,9 @@ static ch_status check_structure_needs(const ch_method *m, const ch_system *sys,
         return CH_OK;
     const char *sname = sys->name ? sys->name : "the system";
     double x[CH_MAX_N], y[CH_MAX_K];
-    if (probe_state(sys, x, y))
-        return ch_error_set(err, CH_EUNSUPPORTED,
+    ch_status sp = probe_state(sys, x, y);
+    if (sp)
+        return ch_error_set(err, sp,
                             "%s needs its operators checked, but %s's projection failed at "
                             "the probe state",
                             m->name, sname);
