@@ -13,7 +13,7 @@ typedef enum ch_status {
     CH_OK = 0,
     CH_ENULL = -1,         /* a required pointer or callback is NULL */
     CH_EDIM = -2,          /* a dimension (n, k, table size) is out of range */
-    CH_ESTEP = -3,         /* step size h is zero, negative or non-finite */
+    CH_ESTEP = -3,         /* step h zero or non-finite (negative where h > 0 is required) */
     CH_ENONFINITE = -4,    /* NaN or Inf in a state, parameter or result */
     CH_EINERTIA = -5,      /* non-positive inertia or one violating the triangle inequality */
     CH_EZEROQUAT = -6,     /* the quaternion is zero (no attitude) */
