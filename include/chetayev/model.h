@@ -29,11 +29,17 @@ extern "C" {
 
 /* ---- scene text --------------------------------------------------------------------------- */
 
+/* Longest scene line, in characters before its '\n' (a '\r' counts): inih reads at most
+ * INI_MAX_LINE - 2 = 198 at once, and a longer line is refused (CH_EPARSE at file:line) rather
+ * than read in pieces. */
+#define CH_SCENE_MAX_LINE 198
+
 /* A scene as text: INI sections and keys with their values and lines (inih's syntax). */
 typedef struct ch_scene_text ch_scene_text;
 
 /* Reads scene text; `name` stands for the file name in messages (NULL: "<scene>"). Rejects
- * malformed lines, keys outside a section and keys given twice, at file:line. */
+ * malformed lines, lines longer than CH_SCENE_MAX_LINE, keys outside a section and keys given
+ * twice, at file:line. A UTF-8 byte-order mark at the start is skipped. */
 ch_status ch_scene_text_parse(const char *text, const char *name, ch_scene_text **out,
                               ch_error *err);
 
@@ -182,15 +188,17 @@ const ch_model *ch_model_at(int i);
 ch_status ch_model_override(ch_scene_text *scene, const char *assignment, ch_error *err);
 
 /* Builds the scene's model: checks every section and key against the model's (unknown ones are
- * errors at file:line), reads [integrator], then the model's build. On failure inst holds
- * nothing to free. */
+ * errors at file:line), reads [integrator], then the model's build, and refuses a start whose
+ * CSV row is not finite (CH_ENONFINITE naming the column, e.g. an energy that overflows). On
+ * failure inst holds nothing to free. */
 ch_status ch_model_build(const ch_scene_text *scene, ch_model_instance *inst, ch_error *err);
 
-/* ch_scene_text_load, the overrides in order, ch_model_build. */
+/* ch_scene_text_load, the overrides in order, ch_model_build. overrides may be NULL only with
+ * n_overrides = 0 (otherwise CH_ENULL; a negative count is CH_EINVAL). */
 ch_status ch_model_load(const char *path, const char *const *overrides, int n_overrides,
                         ch_model_instance *inst, ch_error *err);
 
-/* ch_scene_text_parse, the overrides in order, ch_model_build. */
+/* ch_scene_text_parse, the overrides in order, ch_model_build (overrides as ch_model_load). */
 ch_status ch_model_parse(const char *text, const char *name, const char *const *overrides,
                          int n_overrides, ch_model_instance *inst, ch_error *err);
 

@@ -32,17 +32,19 @@ struct ch_scene_text {
     int n, cap;
 };
 
-static void trim_copy(char *dst, size_t len, const char *begin, const char *end)
+/* Copies [begin, end) without surrounding blanks, cut to len - 1; returns the uncut length. */
+static size_t trim_copy(char *dst, size_t len, const char *begin, const char *end)
 {
     while (begin < end && isspace((unsigned char)*begin))
         begin++;
     while (end > begin && isspace((unsigned char)end[-1]))
         end--;
-    size_t n = (size_t)(end - begin);
+    size_t n = (size_t)(end - begin), whole = n;
     if (n >= len)
         n = len - 1;
     memcpy(dst, begin, n);
     dst[n] = '\0';
+    return whole;
 }
 
 static char *dup_string(const char *s)
@@ -86,27 +88,38 @@ static scene_entry *find(const ch_scene_text *s, const char *section, const char
     return NULL;
 }
 
+/* A section or key name the entries cannot hold whole: cut, it would be matched to no line and
+ * reported as an override. No model's name is this long. */
+static ch_status long_name(const ch_scene_text *s, int line, const char *what, const char *cut,
+                           ch_error *err)
+{
+    return ch_error_set(err, CH_EPARSE, "%s:%d: %s name '%s...' longer than %d characters",
+                        s->name, line, what, cut, NAME_LEN - 1);
+}
+
 /* First pass: the line of each section header and each key (inih's syntax: ';' and '#'
- * start comment lines, '=' or ':' separates a key, '[' opens a section). Also rejects, naming
- * the line, what inih would misread: a line longer than its buffer (the rest would be read as
- * a line of its own) and an indented line (read as the continuation of the previous value).
- * A UTF-8 byte-order mark at the start is skipped, as inih skips it. */
+ * start comment lines, '=' or ':' separates a key, '[' opens a section, a UTF-8 byte-order
+ * mark before the first line is skipped). A line longer than inih's buffer is refused here:
+ * inih would read its rest as a further line (a stray key, a continuation of the value or a
+ * malformed line, and every later line number one off). An indented line is refused too:
+ * inih reads it as the continuation of the previous value. */
 static ch_status scan_lines(ch_scene_text *s, const char *text, ch_error *err)
 {
     char section[NAME_LEN] = "";
     int line = 0;
     const char *p = text;
-    if ((unsigned char)p[0] == 0xEF && (unsigned char)p[1] == 0xBB && (unsigned char)p[2] == 0xBF)
+    if (!strncmp(p, "\xef\xbb\xbf", 3))
         p += 3;
     while (*p) {
         const char *eol = strchr(p, '\n');
         if (!eol)
             eol = p + strlen(p);
         line++;
-        /* inih reads at most INI_MAX_LINE - 1 bytes with the newline */
-        if (eol - p > INI_MAX_LINE - 2)
-            return ch_error_set(err, CH_EPARSE, "%s:%d: line longer than %d characters",
-                                s->name, line, INI_MAX_LINE - 2);
+        if (eol - p > CH_SCENE_MAX_LINE)
+            return ch_error_set(err, CH_EPARSE,
+                                "%s:%d: line longer than %d characters (%ld); split the value "
+                                "or shorten the comment",
+                                s->name, line, CH_SCENE_MAX_LINE, (long)(eol - p));
         const char *b = p;
         while (b < eol && isspace((unsigned char)*b))
             b++;
@@ -118,9 +131,10 @@ static ch_status scan_lines(ch_scene_text *s, const char *text, ch_error *err)
         if (b < eol && *b == '[') {
             const char *close = memchr(b, ']', (size_t)(eol - b));
             if (close) {
-                trim_copy(section, sizeof section, b + 1, close);
+                if (trim_copy(section, sizeof section, b + 1, close) >= sizeof section)
+                    return long_name(s, line, "section", section, err);
                 if (!push(s, section, "", line))
-                    return ch_error_set(err, CH_ENOMEM, "out of memory reading %s", s->name);
+                    return CH_ENOMEM;
             }
         } else if (b < eol && *b != ';' && *b != '#' && b == p) {
             const char *sep = b;
@@ -128,9 +142,10 @@ static ch_status scan_lines(ch_scene_text *s, const char *text, ch_error *err)
                 sep++;
             if (sep < eol) {
                 char key[NAME_LEN];
-                trim_copy(key, sizeof key, b, sep);
+                if (trim_copy(key, sizeof key, b, sep) >= sizeof key)
+                    return long_name(s, line, "key", key, err);
                 if (!push(s, section, key, line))
-                    return ch_error_set(err, CH_ENOMEM, "out of memory reading %s", s->name);
+                    return CH_ENOMEM;
             }
         }
         p = *eol ? eol + 1 : eol;
@@ -191,7 +206,9 @@ ch_status ch_scene_text_parse(const char *text, const char *name, ch_scene_text 
     ch_status scanned = scan_lines(s, text, err);
     if (scanned) {
         ch_scene_text_free(s);
-        return scanned;
+        return scanned == CH_ENOMEM
+                   ? ch_error_set(err, CH_ENOMEM, "out of memory reading %s", name)
+                   : scanned;
     }
     parse_state ps = {s, err, CH_OK};
     int rc = ini_parse_string(text, handler, &ps);
