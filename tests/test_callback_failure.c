@@ -222,7 +222,9 @@ static void integrate_stops_at_the_failure(void **state)
         double x5[4], y5[3], t5 = 0.0;
         memcpy(x5, x0, sizeof x5);
         memcpy(y5, y0, sizeof y5);
-        assert_int_equal(ch_integrate(s, &t5, 0.05, 0.01, x5, y5, NULL), CH_OK);
+        /* h = 1/64 and 5 h binary fractions: no step is trimmed, so each of the five has the h of
+         * the run below (a warm-started method's work depends on whether h repeats) */
+        assert_int_equal(ch_integrate(s, &t5, 0.078125, 0.015625, x5, y5, NULL), CH_OK);
         ch_stepper_destroy(s);
         /* the same run failing at the first call of the sixth step */
         assert_int_equal(ch_stepper_create(m, &f->sys, &s, NULL), CH_OK);
@@ -231,7 +233,7 @@ static void integrate_stops_at_the_failure(void **state)
         memcpy(y, y0, sizeof y);
         f->calls = 0;
         f->fail_at = -1;
-        assert_int_equal(ch_integrate(s, &t, 0.05, 0.01, x, y, NULL), CH_OK);
+        assert_int_equal(ch_integrate(s, &t, 0.078125, 0.015625, x, y, NULL), CH_OK);
         long first_five = f->calls;
         memcpy(x, x0, sizeof x);
         memcpy(y, y0, sizeof y);
@@ -239,7 +241,7 @@ static void integrate_stops_at_the_failure(void **state)
         ch_stepper_reset(s);
         f->calls = 0;
         f->fail_at = first_five;
-        ch_status st = ch_integrate(s, &t, 1.0, 0.01, x, y, NULL);
+        ch_status st = ch_integrate(s, &t, 1.0, 0.015625, x, y, NULL);
         assert_int_equal(st, CH_ECALLBACK);
         assert_non_null(strstr(ch_stepper_message(s), "step 6"));
         CH_ASSERT_NEAR(t, t5, 1e-15); /* times are t0 + i h */

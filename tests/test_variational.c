@@ -15,25 +15,13 @@ static const char *const variational[] = {"lgvi", "lgvi-generic", "gauss2", "gau
 
 static ch_stepper *make(const char *name, const ch_system *sys)
 {
-    ch_stepper *st = NULL;
-    ch_error err = {0, ""};
-    ch_status s = ch_stepper_create_by_name(name, sys, &st, &err);
-    if (s)
-        print_error("%s: %s\n", name, err.message);
-    assert_int_equal(s, CH_OK);
-    return st;
+    return ch_test_stepper(name, sys);
 }
 
 /* Integrates (x, y) from 0 to T with n steps of T/n (ch_step, so t accumulates exactly). */
 static void run(ch_stepper *st, double T, long n, double *x, double *y)
 {
-    double t = 0.0, h = T / (double)n;
-    for (long i = 0; i < n; i++) {
-        ch_status s = ch_step(st, &t, h, x, y);
-        if (s)
-            print_error("%s\n", ch_stepper_message(st));
-        assert_int_equal(s, CH_OK);
-    }
+    ch_test_run_steps(st, T, n, x, y);
 }
 
 static double state_diff(const double *x, const double *y, const double *xr, const double *yr)
@@ -665,7 +653,7 @@ static void test_gauss_counters(void **state)
     off_axis_top(rb, x, y);
     for (int s = 1; s <= 3; s++) {
         char name[16];
-        snprintf(name, sizeof name, "gauss%d", 2 * s);
+        snprintf(name, sizeof name, "gauss%d-newton", 2 * s);
         ch_stepper *st = make(name, &rb->system);
         double xs[4], ys[3];
         memcpy(xs, x, sizeof xs);

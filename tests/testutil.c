@@ -138,3 +138,25 @@ void ch_test_counting_release(void *ctx, void *p)
     c->live--;
     test_free(p);
 }
+
+ch_stepper *ch_test_stepper(const char *name, const ch_system *sys)
+{
+    ch_stepper *st = NULL;
+    ch_error err = {0, ""};
+    ch_status s = ch_stepper_create_by_name(name, sys, &st, &err);
+    if (s)
+        print_error("%s: %s\n", name, err.message);
+    assert_int_equal(s, CH_OK);
+    return st;
+}
+
+void ch_test_run_steps(ch_stepper *st, double T, long n, double *x, double *y)
+{
+    double t = 0.0, h = T / (double)n;
+    for (long i = 0; i < n; i++) {
+        ch_status s = ch_step(st, &t, h, x, y);
+        if (s)
+            print_error("%s\n", ch_stepper_message(st));
+        assert_int_equal(s, CH_OK);
+    }
+}

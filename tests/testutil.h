@@ -57,4 +57,11 @@ typedef struct ch_test_counting {
 void *ch_test_counting_alloc(void *ctx, size_t size);
 void ch_test_counting_release(void *ctx, void *p);
 
+/* A stepper of the named method on sys; fails the test (with the library's message) when
+ * creation fails. */
+ch_stepper *ch_test_stepper(const char *name, const ch_system *sys);
+
+/* n steps of T / n from t = 0 with ch_step; fails the test at a failed step. */
+void ch_test_run_steps(ch_stepper *st, double T, long n, double *x, double *y);
+
 #endif

@@ -1,5 +1,8 @@
 /* Gauss-Legendre collocation (s = 1, 2, 3 stages, order 2s) on the Chetayev equations of any
- * system, z = (x, y), z' = f(t, z) with f the generic right-hand side.
+ * system, z = (x, y), z' = f(t, z) with f the generic right-hand side, solved by simplified
+ * Newton: gauss2-newton, gauss4-newton, gauss6-newton, for problems too stiff for the
+ * fixed-point iteration of gauss2 .. gauss16 (gauss_fixed_point.c), which solves the same
+ * equations.
  *
  * References: Butcher, Math. Comp. 18 (1964) 50-64 (implicit Runge-Kutta processes);
  * Hairer, Wanner, Solving ODEs II (2nd ed., 1996), sec. IV.5 (tableaux) and IV.8 (simplified
@@ -251,20 +254,20 @@ static ch_status gauss_step(ch_stepper *st, double t, double h, const double *x,
     return CH_OK;
 }
 
-const ch_method ch_method_gauss2 = {
-    "gauss2", "Gauss-Legendre collocation, 1 stage (implicit midpoint rule)",
+const ch_method ch_method_gauss2_newton = {
+    "gauss2-newton", "Gauss-Legendre collocation, 1 stage (implicit midpoint rule), simplified Newton",
     "Butcher, Math. Comp. 18 (1964) 50; Hairer-Wanner II, sec. IV.5", 2, 1,
     CH_GAUSS_FLAGS, CH_GAUSS_NEEDS,
     &ch_tableau_gauss2, gauss_create, gauss_step, NULL, gauss_destroy};
 
-const ch_method ch_method_gauss4 = {
-    "gauss4", "Gauss-Legendre collocation, 2 stages",
+const ch_method ch_method_gauss4_newton = {
+    "gauss4-newton", "Gauss-Legendre collocation, 2 stages, simplified Newton",
     "Butcher, Math. Comp. 18 (1964) 50; Hairer-Wanner II, sec. IV.5", 4, 2,
     CH_GAUSS_FLAGS, CH_GAUSS_NEEDS,
     &ch_tableau_gauss4, gauss_create, gauss_step, NULL, gauss_destroy};
 
-const ch_method ch_method_gauss6 = {
-    "gauss6", "Gauss-Legendre collocation, 3 stages",
+const ch_method ch_method_gauss6_newton = {
+    "gauss6-newton", "Gauss-Legendre collocation, 3 stages, simplified Newton",
     "Butcher, Math. Comp. 18 (1964) 50; Hairer-Wanner II, sec. IV.5", 6, 3,
     CH_GAUSS_FLAGS, CH_GAUSS_NEEDS,
     &ch_tableau_gauss6, gauss_create, gauss_step, NULL, gauss_destroy};

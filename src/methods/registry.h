@@ -21,6 +21,14 @@
     X(ch_method_gauss2)                                                                        \
     X(ch_method_gauss4)                                                                        \
     X(ch_method_gauss6)                                                                        \
+    X(ch_method_gauss8)                                                                        \
+    X(ch_method_gauss10)                                                                       \
+    X(ch_method_gauss12)                                                                       \
+    X(ch_method_gauss14)                                                                       \
+    X(ch_method_gauss16)                                                                       \
+    X(ch_method_gauss2_newton)                                                                 \
+    X(ch_method_gauss4_newton)                                                                 \
+    X(ch_method_gauss6_newton)                                                                 \
     X(ch_method_split_lie)                                                                     \
     X(ch_method_split_axes)                                                                    \
     X(ch_method_split_exact)                                                                   \

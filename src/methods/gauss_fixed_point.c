@@ -1,0 +1,191 @@
+/* Gauss-Legendre collocation with s = 1 .. 8 stages (orders 2 .. 16) solved by fixed-point
+ * iteration, for non-stiff problems, written to follow Brouwer's law: round-off in the
+ * invariants grows like the square root of the number of steps.
+ *
+ * References: Hairer, McLachlan & Razakarivony, Achieving Brouwer's law with implicit
+ * Runge-Kutta methods, BIT 48 (2008) 231 (fixed-point iteration to round-off with the
+ * stopping rule "until the increments stop decreasing", compensated summation of the update,
+ * coefficients whose rounding keeps symplecticity); Antonana, Makazaga & Murua, Reducing and
+ * monitoring round-off error propagation for symplectic implicit Runge-Kutta schemes, Numer.
+ * Algorithms 76 (2017) 861 (IRK16: the L_i = h b_i f(Y_i) form with mu_ij = a_ij / b_j);
+ * Hairer, Lubich & Wanner, Geometric Numerical Integration (2006), sec. VIII.6 (starting
+ * values from the last step's collocation polynomial); Kahan, CACM 8 (1965) 40.
+ *
+ * Per step, with z = (x, y) and the table of gauss_coefficients.h:
+ *     L_i = h b_i f(t + c_i h, Y_i),  Y_i = z + sum_j mu_ij L_j,  z_{n+1} = z + sum_i L_i.
+ * Start: Y_i = z, or, when the step continues the last one with the same h, the last step's
+ * collocation polynomial extrapolated (Y_i = z + sum_j beta_ij L_j). Iterate Y -> L -> Y
+ * while the max-norm increment Delta_k = |Y^k - Y^(k-1)| decreases; stop when it is 0 or when
+ * it stops decreasing below FP_FLOOR of the state (the iteration has reached round-off).
+ * Failure (CH_ENOCONV, state untouched): increments that stop decreasing above that floor
+ * three times, FP_MAX_ITER sweeps, or a non-finite iterate: the problem is too stiff for the
+ * fixed point at this h, and gauss2-newton .. gauss6-newton (gauss.c) solve it by Newton.
+ * The update sum_i L_i is added with compensated summation whose error term is carried to
+ * the next step when the next step starts from this step's result (and forgotten by reset). */
+#include <float.h>
+#include <math.h>
+#include <string.h>
+
+#include "gauss_coefficients.h"
+#include "internal.h"
+#include "variational.h"
+
+#define FP_MAX_ITER 100
+#define FP_FLOOR 1e-13
+
+typedef struct fp_state {
+    ch_gauss_coefficients g;
+    int N, s;
+    double *z, *last, *comp; /* N each: start state, last result, compensation term */
+    double *Y, *L, *F;       /* s N each: stages, scaled stage derivatives, f(Y_i) */
+    double last_h;
+    int owned; /* last holds the result this stepper returned last, comp its error term */
+    int warm;  /* and L that step's scaled stage derivatives, of step last_h */
+} fp_state;
+
+static void fp_destroy(ch_stepper *st)
+{
+    fp_state *f = st->impl;
+    if (!f)
+        return;
+    double *bufs[] = {f->z, f->last, f->comp, f->Y, f->L, f->F};
+    for (size_t i = 0; i < sizeof bufs / sizeof bufs[0]; i++)
+        ch_free(bufs[i]);
+    ch_free(f);
+    st->impl = NULL;
+}
+
+static ch_status fp_create(ch_stepper *st)
+{
+    const int *stages = st->method->data;
+    fp_state *f = ch_calloc(1, sizeof *f);
+    if (!f)
+        return CH_ENOMEM;
+    st->impl = f;
+    if (ch_gauss_coefficients_compute(*stages, &f->g))
+        return ch_stepper_fail(st, CH_EINVAL, "%s: the Gauss coefficients for s = %d failed",
+                               st->method->name, *stages);
+    f->s = *stages;
+    f->N = st->sys->n + st->sys->k;
+    const size_t N = (size_t)f->N, sN = (size_t)f->s * N;
+    f->z = ch_calloc(N, sizeof(double));
+    f->last = ch_calloc(N, sizeof(double));
+    f->comp = ch_calloc(N, sizeof(double));
+    f->Y = ch_calloc(sN, sizeof(double));
+    f->L = ch_calloc(sN, sizeof(double));
+    f->F = ch_calloc(sN, sizeof(double));
+    return f->z && f->last && f->comp && f->Y && f->L && f->F ? CH_OK : CH_ENOMEM;
+}
+
+static void fp_reset(ch_stepper *st)
+{
+    fp_state *f = st->impl;
+    if (f)
+        f->owned = f->warm = 0;
+}
+
+static ch_status fp_step(ch_stepper *st, double t, double h, const double *x, const double *y,
+                         double *xn, double *yn)
+{
+    fp_state *f = st->impl;
+    const ch_gauss_coefficients *g = &f->g;
+    const int n = st->sys->n, k = st->sys->k, N = f->N, s = f->s;
+    memcpy(f->z, x, sizeof(double) * n);
+    memcpy(f->z + n, y, sizeof(double) * k);
+    const int continued = f->owned && !memcmp(f->z, f->last, sizeof(double) * N);
+    const int extrapolate = continued && f->warm && h == f->last_h;
+    f->warm = 0; /* the sweeps overwrite L */
+    double hb[CH_GAUSS_MAX_STAGES];
+    for (int i = 0; i < s; i++)
+        hb[i] = h * g->b[i];
+    for (int i = 0; i < s; i++)
+        for (int p = 0; p < N; p++) {
+            double v = 0.0;
+            if (extrapolate)
+                for (int j = 0; j < s; j++)
+                    v += g->beta[i * s + j] * f->L[j * N + p];
+            f->Y[i * N + p] = f->z[p] + v;
+        }
+    double scale = 0.0;
+    for (int p = 0; p < N; p++)
+        scale = fmax(scale, fabs(f->z[p]));
+    double dprev = INFINITY, dn = NAN;
+    int it = 0, rises = 0, converged = 0;
+    while (it < FP_MAX_ITER && !converged) {
+        it++;
+        for (int i = 0; i < s; i++) {
+            double *Fi = f->F + i * N;
+            ch_status r = ch_stepper_rhs(st, t + g->c[i] * h, f->Y + i * N, f->Y + i * N + n,
+                                         Fi, Fi + n);
+            if (r)
+                return r;
+            for (int p = 0; p < N; p++)
+                f->L[i * N + p] = hb[i] * Fi[p];
+        }
+        dn = 0.0;
+        for (int i = 0; i < s; i++)
+            for (int p = 0; p < N; p++) {
+                double v = 0.0;
+                for (int j = 0; j < s; j++)
+                    v += g->mu[i * s + j] * f->L[j * N + p];
+                double Ynew = f->z[p] + v, d = fabs(Ynew - f->Y[i * N + p]);
+                if (!(d <= dn))
+                    dn = d;
+                f->Y[i * N + p] = Ynew;
+            }
+        if (!isfinite(dn))
+            break;
+        if (dn == 0.0) {
+            converged = 1;
+        } else if (dn >= dprev) {
+            if (dn <= FP_FLOOR * fmax(scale, 1.0))
+                converged = 1;
+            else if (++rises >= 3)
+                break;
+        }
+        dprev = dn;
+    }
+    st->counters.solver_iterations += (unsigned long)it;
+    if (!converged)
+        return ch_stepper_fail(st, CH_ENOCONV,
+                               "%s: the fixed-point iteration did not converge in %d sweeps at "
+                               "t = %.17g, h = %g (residual of the stages %.3e): too stiff for it at "
+                               "this step; a smaller h or a gauss*-newton method",
+                               st->method->name, it, t, h, dn);
+    /* z + sum_i L_i with the error of the last addition carried along (Kahan): the term is
+     * this stepper's own when the step starts from the state it returned last. */
+    for (int p = 0; p < N; p++) {
+        double v = 0.0;
+        for (int i = 0; i < s; i++)
+            v += f->L[i * N + p];
+        const double e = continued ? f->comp[p] : 0.0;
+        const double a = v + e, zn = f->z[p] + a;
+        f->comp[p] = (f->z[p] - zn) + a;
+        f->last[p] = zn;
+    }
+    f->last_h = h;
+    f->owned = f->warm = 1;
+    memcpy(xn, f->last, sizeof(double) * n);
+    memcpy(yn, f->last + n, sizeof(double) * k);
+    return CH_OK;
+}
+
+static const char fp_reference[] =
+    "Hairer, McLachlan, Razakarivony, BIT 48 (2008) 231; Antonana, Makazaga, Murua, Numer. "
+    "Algorithms 76 (2017) 861";
+
+#define GAUSS_FP(order, stages)                                                                \
+    static const int fp_stages_##order = stages;                                               \
+    const ch_method ch_method_gauss##order = {                                                 \
+        "gauss" #order, "Gauss-Legendre collocation, " #stages " stages, fixed-point iteration", \
+        fp_reference, order, stages, CH_GAUSS_FLAGS, CH_GAUSS_NEEDS, &fp_stages_##order,      \
+        fp_create, fp_step, fp_reset, fp_destroy};
+GAUSS_FP(2, 1)
+GAUSS_FP(4, 2)
+GAUSS_FP(6, 3)
+GAUSS_FP(8, 4)
+GAUSS_FP(10, 5)
+GAUSS_FP(12, 6)
+GAUSS_FP(14, 7)
+GAUSS_FP(16, 8)
+#undef GAUSS_FP
