@@ -15,6 +15,11 @@ typedef struct erk_state {
      * update the b_count non-zero weights b_val of stages b_col. */
     int *a_start, *a_col, *b_col, b_count;
     double *a_val, *b_val;
+    /* Compensated update (Kahan; Hairer, Lubich & Wanner GNI sec. VIII.5): the result this
+     * stepper returned last (n + k) and the rounding error of its last addition, carried to
+     * the next step when that step starts from the result. */
+    double *last, *comp;
+    int owned;
 } erk_state;
 
 static ch_status erk_create(ch_stepper *st)
@@ -34,7 +39,9 @@ static ch_status erk_create(ch_stepper *st)
     e->a_val = ch_calloc((size_t)s * s + 1, sizeof(double));
     e->b_col = ch_calloc((size_t)s, sizeof(int));
     e->b_val = ch_calloc((size_t)s, sizeof(double));
-    if (!e->kx || !e->ky || !e->xs || !e->ys || !e->a_start || !e->a_col || !e->a_val ||
+    e->last = ch_calloc((size_t)(n + k), sizeof(double));
+    e->comp = ch_calloc((size_t)(n + k), sizeof(double));
+    if (!e->last || !e->comp || !e->kx || !e->ky || !e->xs || !e->ys || !e->a_start || !e->a_col || !e->a_val ||
         !e->b_col || !e->b_val)
         return CH_ENOMEM;
     int count = 0;
@@ -55,6 +62,14 @@ static ch_status erk_create(ch_stepper *st)
     return CH_OK;
 }
 
+/* Forgets the carried compensation term. */
+static void erk_reset(ch_stepper *st)
+{
+    erk_state *e = st->impl;
+    if (e)
+        e->owned = 0;
+}
+
 static void erk_destroy(ch_stepper *st)
 {
     erk_state *e = st->impl;
@@ -69,6 +84,8 @@ static void erk_destroy(ch_stepper *st)
     ch_free(e->a_val);
     ch_free(e->b_col);
     ch_free(e->b_val);
+    ch_free(e->last);
+    ch_free(e->comp);
     ch_free(e);
     st->impl = NULL;
 }
@@ -91,6 +108,27 @@ static inline void erk_combine(int dim, const double *base, double h, const int 
         const double f = h * w[l];
         for (int q = 0; q < dim; q++)
             out[q] += f * Kl[q];
+    }
+}
+
+/* out = base + h sum_l w_l K[col_l] as base + (increment + comp) with the rounding error of
+ * that addition left in comp (Kahan's compensated summation, incremental form: the error of
+ * a step is then that of the small increment, not of the state). */
+static inline void erk_update(int dim, const double *base, double h, const int *col,
+                              const double *w, int count, const double *K, double *comp,
+                              double *out)
+{
+    double inc[CH_MAX_N > CH_MAX_K ? CH_MAX_N : CH_MAX_K] = {0};
+    for (int l = 0; l < count; l++) {
+        const double *Kl = K + (size_t)col[l] * dim;
+        const double f = h * w[l];
+        for (int q = 0; q < dim; q++)
+            inc[q] += f * Kl[q];
+    }
+    for (int q = 0; q < dim; q++) {
+        const double a = inc[q] + comp[q], v = base[q] + a;
+        comp[q] = (base[q] - v) + a;
+        out[q] = v;
     }
 }
 
@@ -118,8 +156,15 @@ static inline ch_status erk_advance_dims(ch_stepper *st, const int n, const int 
         if (r)
             return r;
     }
-    erk_combine(n, x, h, e->b_col, e->b_val, e->b_count, e->kx, xn);
-    erk_combine(k, y, h, e->b_col, e->b_val, e->b_count, e->ky, yn);
+    const int continued = e->owned && !memcmp(x, e->last, sizeof(double) * (size_t)n) &&
+                          !memcmp(y, e->last + n, sizeof(double) * (size_t)k);
+    if (!continued)
+        memset(e->comp, 0, sizeof(double) * (size_t)(n + k));
+    erk_update(n, x, h, e->b_col, e->b_val, e->b_count, e->kx, e->comp, xn);
+    erk_update(k, y, h, e->b_col, e->b_val, e->b_count, e->ky, e->comp + n, yn);
+    memcpy(e->last, xn, sizeof(double) * (size_t)n);
+    memcpy(e->last + n, yn, sizeof(double) * (size_t)k);
+    e->owned = 1;
     return CH_OK;
 }
 
@@ -156,19 +201,19 @@ static ch_status erk_step_project(ch_stepper *st, double t, double h, const doub
 const ch_method ch_method_euler = {
     "euler", "explicit Euler (first-order reference, not for production)",
     "Euler 1768; Hairer-Norsett-Wanner, Solving ODEs I, sec. I.7", 1, 1, CH_METHOD_EXPLICIT, 0,
-    &ch_tableau_euler, erk_create, erk_step, NULL, erk_destroy};
+    &ch_tableau_euler, erk_create, erk_step, erk_reset, erk_destroy};
 
 const ch_method ch_method_rk4 = {
     "rk4", "classical Runge-Kutta, 4 stages", "Kutta 1901; Hairer-Norsett-Wanner I, table II.1.2",
-    4, 4, CH_METHOD_EXPLICIT, 0, &ch_tableau_rk4, erk_create, erk_step, NULL, erk_destroy};
+    4, 4, CH_METHOD_EXPLICIT, 0, &ch_tableau_rk4, erk_create, erk_step, erk_reset, erk_destroy};
 
 const ch_method ch_method_rk4_normalize = {
     "rk4-normalize", "classical RK4, then projection of x onto the constraints (|lambda| = 1)",
     "Hairer-Lubich-Wanner, Geometric Numerical Integration, sec. IV.4 (projection methods)", 4,
     4, CH_METHOD_EXPLICIT | CH_METHOD_PROJECTION, CH_NEED_PROJECTION, &ch_tableau_rk4,
-    erk_create, erk_step_project, NULL, erk_destroy};
+    erk_create, erk_step_project, erk_reset, erk_destroy};
 
 const ch_method ch_method_rk8 = {
     "rk8", "Cooper-Verner eighth-order Runge-Kutta, 11 stages (fixed steps)",
     "Cooper, Verner, SIAM J. Numer. Anal. 9 (1972) 389-405", 8, 11, CH_METHOD_EXPLICIT, 0,
-    &ch_tableau_cooper_verner8, erk_create, erk_step, NULL, erk_destroy};
+    &ch_tableau_cooper_verner8, erk_create, erk_step, erk_reset, erk_destroy};

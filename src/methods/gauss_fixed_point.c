@@ -98,43 +98,60 @@ static ch_status fp_step(ch_stepper *st, double t, double h, const double *x, co
     double hb[CH_GAUSS_MAX_STAGES];
     for (int i = 0; i < s; i++)
         hb[i] = h * g->b[i];
-    for (int i = 0; i < s; i++)
-        for (int p = 0; p < N; p++) {
-            double v = 0.0;
-            if (extrapolate)
-                for (int j = 0; j < s; j++)
-                    v += g->beta[i * s + j] * f->L[j * N + p];
-            f->Y[i * N + p] = f->z[p] + v;
+    /* Loops run over p innermost (contiguous, no aliasing between the table and the stages),
+     * with each sum over j in the order j = 0 .. s - 1. */
+    double *restrict Y = f->Y, *restrict L = f->L;
+    const double *restrict z = f->z;
+    for (int i = 0; i < s; i++) {
+        double *restrict Yi = Y + i * N;
+        for (int p = 0; p < N; p++)
+            Yi[p] = 0.0;
+        for (int j = 0; extrapolate && j < s; j++) {
+            const double m = g->beta[i * s + j], *restrict Lj = L + j * N;
+            for (int p = 0; p < N; p++)
+                Yi[p] += m * Lj[p];
         }
+        for (int p = 0; p < N; p++)
+            Yi[p] = z[p] + Yi[p];
+    }
     double scale = 0.0;
     for (int p = 0; p < N; p++)
-        scale = fmax(scale, fabs(f->z[p]));
+        scale = fmax(scale, fabs(z[p]));
     double dprev = INFINITY, dn = NAN;
     int it = 0, rises = 0, converged = 0;
     while (it < FP_MAX_ITER && !converged) {
         it++;
         for (int i = 0; i < s; i++) {
-            double *Fi = f->F + i * N;
-            ch_status r = ch_stepper_rhs(st, t + g->c[i] * h, f->Y + i * N, f->Y + i * N + n,
-                                         Fi, Fi + n);
+            double *restrict Fi = f->F + i * N, *restrict Li = L + i * N;
+            ch_status r = ch_stepper_rhs(st, t + g->c[i] * h, Y + i * N, Y + i * N + n, Fi,
+                                         Fi + n);
             if (r)
                 return r;
             for (int p = 0; p < N; p++)
-                f->L[i * N + p] = hb[i] * Fi[p];
+                Li[p] = hb[i] * Fi[p];
         }
+        double acc[CH_MAX_N + CH_MAX_K], finite = 0.0;
         dn = 0.0;
-        for (int i = 0; i < s; i++)
-            for (int p = 0; p < N; p++) {
-                double v = 0.0;
-                for (int j = 0; j < s; j++)
-                    v += g->mu[i * s + j] * f->L[j * N + p];
-                double Ynew = f->z[p] + v, d = fabs(Ynew - f->Y[i * N + p]);
-                if (!(d <= dn))
-                    dn = d;
-                f->Y[i * N + p] = Ynew;
+        for (int i = 0; i < s; i++) {
+            for (int p = 0; p < N; p++)
+                acc[p] = 0.0;
+            for (int j = 0; j < s; j++) {
+                const double m = g->mu[i * s + j], *restrict Lj = L + j * N;
+                for (int p = 0; p < N; p++)
+                    acc[p] += m * Lj[p];
             }
-        if (!isfinite(dn))
+            double *restrict Yi = Y + i * N;
+            for (int p = 0; p < N; p++) {
+                const double Ynew = z[p] + acc[p], d = fabs(Ynew - Yi[p]);
+                dn = d > dn ? d : dn;
+                finite += d; /* NaN or Inf in any increment makes this non-finite */
+                Yi[p] = Ynew;
+            }
+        }
+        if (!isfinite(finite)) {
+            dn = finite;
             break;
+        }
         if (dn == 0.0) {
             converged = 1;
         } else if (dn >= dprev) {
@@ -154,11 +171,12 @@ static ch_status fp_step(ch_stepper *st, double t, double h, const double *x, co
                                st->method->name, it, t, h, dn);
     /* z + sum_i L_i with the error of the last addition carried along (Kahan): the term is
      * this stepper's own when the step starts from the state it returned last. */
+    double sum[CH_MAX_N + CH_MAX_K] = {0};
+    for (int i = 0; i < s; i++)
+        for (int p = 0; p < N; p++)
+            sum[p] += L[i * N + p];
     for (int p = 0; p < N; p++) {
-        double v = 0.0;
-        for (int i = 0; i < s; i++)
-            v += f->L[i * N + p];
-        const double e = continued ? f->comp[p] : 0.0;
+        const double v = sum[p], e = continued ? f->comp[p] : 0.0;
         const double a = v + e, zn = f->z[p] + a;
         f->comp[p] = (f->z[p] - zn) + a;
         f->last[p] = zn;
