@@ -1,6 +1,7 @@
 # Per-test properties: labels (`long` for the slow ones) and the checkers' _fail twins.
 set_tests_properties(test_checker_fail PROPERTIES WILL_FAIL TRUE)
 set_tests_properties(test_splitting_long_axes test_splitting_long_exact PROPERTIES LABELS "long")
+set_tests_properties(test_brouwer PROPERTIES LABELS "long" TIMEOUT 900)
 # The bench's error measures are unit-tested from their sources (apps/bench/*.c is otherwise
 # compiled into the program only).
 if(TARGET test_bench)
