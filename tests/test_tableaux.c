@@ -156,7 +156,7 @@ static void test_consistency(void **state)
     for (int i = 0; ch_tableaux_all[i]; i++) {
         const ch_butcher *tab = ch_tableaux_all[i];
         const int s = tab->stages;
-        double bsum = 0.0;
+        double bsum = 0.0, bsize = 1.0;
         int lower = 1;
         for (int r = 0; r < s; r++) {
             double row = 0.0, size = 1.0;
@@ -170,8 +170,10 @@ static void test_consistency(void **state)
              * 21 in Cooper-Verner's last row, whose entries of size 7 cancel to c = 1) */
             CH_ASSERT_NEAR(row, tab->c[r], 4.0 * DBL_EPSILON * size);
             bsum += tab->b[r];
+            bsize += fabs(tab->b[r]);
         }
-        CH_ASSERT_NEAR(bsum, 1.0, 4e-16); /* a few roundings of O(1) sums */
+        /* as the rows: a few ulps of sum |b_r| (13.6 for DOP853, whose b reach 5.8) */
+        CH_ASSERT_NEAR(bsum, 1.0, 4.0 * DBL_EPSILON * bsize);
         assert_int_equal(!!tab->explicit_, lower);
     }
 }

@@ -217,3 +217,9 @@ const ch_method ch_method_rk8 = {
     "rk8", "Cooper-Verner eighth-order Runge-Kutta, 11 stages (fixed steps)",
     "Cooper, Verner, SIAM J. Numer. Anal. 9 (1972) 389-405", 8, 11, CH_METHOD_EXPLICIT, 0,
     &ch_tableau_cooper_verner8, erk_create, erk_step, erk_reset, erk_destroy};
+
+const ch_method ch_method_dop853 = {
+    "dop853", "Dormand-Prince 8(5,3) eighth-order Runge-Kutta, 12 stages (fixed steps here; "
+    "ch_integrate_adaptive controls the step by its embedded estimates)",
+    "Hairer, Norsett, Wanner, Solving ODEs I (2nd ed., 1993), sec. II.10 (DOP853)", 8, 12,
+    CH_METHOD_EXPLICIT, 0, &ch_tableau_dop853, erk_create, erk_step, erk_reset, erk_destroy};

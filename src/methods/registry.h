@@ -10,6 +10,7 @@
     X(ch_method_rk4)                                                                           \
     X(ch_method_rk4_normalize)                                                                 \
     X(ch_method_rk8)                                                                           \
+    X(ch_method_dop853)                                                                        \
     X(ch_method_rkmk1)                                                                         \
     X(ch_method_rkmk2)                                                                         \
     X(ch_method_rkmk3)                                                                         \

@@ -20,6 +20,11 @@ extern const ch_butcher ch_tableau_midpoint; /* explicit midpoint (Runge), order
 extern const ch_butcher ch_tableau_heun3;    /* Heun's third-order method */
 extern const ch_butcher ch_tableau_rk4;      /* the classical fourth-order method */
 extern const ch_butcher ch_tableau_cooper_verner8; /* Cooper-Verner, 11 stages, order 8 */
+extern const ch_butcher ch_tableau_dop853;   /* Dormand-Prince 8(5,3), 12 stages, order 8 */
+/* DOP853's embedded estimators over its 12 stages: err5 (the order-5 error weights) and bhh
+ * (an order-3 solution; b - bhh is the order-3 error weights), Hairer-Norsett-Wanner I II.10. */
+extern const double *const ch_dop853_err5;
+extern const double *const ch_dop853_bhh;
 extern const ch_butcher ch_tableau_gauss2;   /* Gauss-Legendre, 1 stage (implicit midpoint) */
 extern const ch_butcher ch_tableau_gauss4;   /* Gauss-Legendre, 2 stages, order 4 */
 extern const ch_butcher ch_tableau_gauss6;   /* Gauss-Legendre, 3 stages, order 6 */
