@@ -13,5 +13,6 @@
 #include "chetayev/system.h"
 #include "chetayev/elliptic.h"
 #include "chetayev/pieces.h"
+#include "chetayev/adaptive.h"
 
 #endif

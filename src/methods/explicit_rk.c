@@ -18,7 +18,7 @@ typedef struct erk_state {
     /* Compensated update (Kahan; Hairer, Lubich & Wanner GNI sec. VIII.5): the result this
      * stepper returned last (n + k) and the rounding error of its last addition, carried to
      * the next step when that step starts from the result. */
-    double *last, *comp;
+    double *last, *comp, *trial; /* trial: the error term of a step not yet accepted */
     int owned;
 } erk_state;
 
@@ -41,7 +41,8 @@ static ch_status erk_create(ch_stepper *st)
     e->b_val = ch_calloc((size_t)s, sizeof(double));
     e->last = ch_calloc((size_t)(n + k), sizeof(double));
     e->comp = ch_calloc((size_t)(n + k), sizeof(double));
-    if (!e->last || !e->comp || !e->kx || !e->ky || !e->xs || !e->ys || !e->a_start || !e->a_col || !e->a_val ||
+    e->trial = ch_calloc((size_t)(n + k), sizeof(double));
+    if (!e->last || !e->comp || !e->trial || !e->kx || !e->ky || !e->xs || !e->ys || !e->a_start || !e->a_col || !e->a_val ||
         !e->b_col || !e->b_val)
         return CH_ENOMEM;
     int count = 0;
@@ -86,6 +87,7 @@ static void erk_destroy(ch_stepper *st)
     ch_free(e->b_val);
     ch_free(e->last);
     ch_free(e->comp);
+    ch_free(e->trial);
     ch_free(e);
     st->impl = NULL;
 }
@@ -115,8 +117,8 @@ static inline void erk_combine(int dim, const double *base, double h, const int 
  * that addition left in comp (Kahan's compensated summation, incremental form: the error of
  * a step is then that of the small increment, not of the state). */
 static inline void erk_update(int dim, const double *base, double h, const int *col,
-                              const double *w, int count, const double *K, double *comp,
-                              double *out)
+                              const double *w, int count, const double *K, const double *comp,
+                              double *comp_out, double *out)
 {
     double inc[CH_MAX_N > CH_MAX_K ? CH_MAX_N : CH_MAX_K] = {0};
     for (int l = 0; l < count; l++) {
@@ -127,7 +129,7 @@ static inline void erk_update(int dim, const double *base, double h, const int *
     }
     for (int q = 0; q < dim; q++) {
         const double a = inc[q] + comp[q], v = base[q] + a;
-        comp[q] = (base[q] - v) + a;
+        comp_out[q] = (base[q] - v) + a;
         out[q] = v;
     }
 }
@@ -160,20 +162,63 @@ static inline ch_status erk_advance_dims(ch_stepper *st, const int n, const int 
                           !memcmp(y, e->last + n, sizeof(double) * (size_t)k);
     if (!continued)
         memset(e->comp, 0, sizeof(double) * (size_t)(n + k));
-    erk_update(n, x, h, e->b_col, e->b_val, e->b_count, e->kx, e->comp, xn);
-    erk_update(k, y, h, e->b_col, e->b_val, e->b_count, e->ky, e->comp + n, yn);
+    erk_update(n, x, h, e->b_col, e->b_val, e->b_count, e->kx, e->comp, e->trial, xn);
+    erk_update(k, y, h, e->b_col, e->b_val, e->b_count, e->ky, e->comp + n, e->trial + n, yn);
+    return CH_OK;
+}
+
+/* Makes the step just computed into (xn, yn) the one the next step continues from. */
+static void erk_accept(erk_state *e, int n, int k, const double *xn, const double *yn)
+{
+    memcpy(e->comp, e->trial, sizeof(double) * (size_t)(n + k));
     memcpy(e->last, xn, sizeof(double) * (size_t)n);
     memcpy(e->last + n, yn, sizeof(double) * (size_t)k);
     e->owned = 1;
-    return CH_OK;
+}
+
+static ch_status erk_trial(ch_stepper *st, double t, double h, const double *x, const double *y,
+                           double *xn, double *yn)
+{
+    if (st->sys->n == 4 && st->sys->k == 3)
+        return erk_advance_dims(st, 4, 3, t, h, x, y, xn, yn);
+    return erk_advance_dims(st, st->sys->n, st->sys->k, t, h, x, y, xn, yn);
 }
 
 static ch_status erk_advance(ch_stepper *st, double t, double h, const double *x,
                              const double *y, double *xn, double *yn)
 {
-    if (st->sys->n == 4 && st->sys->k == 3)
-        return erk_advance_dims(st, 4, 3, t, h, x, y, xn, yn);
-    return erk_advance_dims(st, st->sys->n, st->sys->k, t, h, x, y, xn, yn);
+    ch_status r = erk_trial(st, t, h, x, y, xn, yn);
+    if (!r)
+        erk_accept(st->impl, st->sys->n, st->sys->k, xn, yn);
+    return r;
+}
+
+ch_status ch_erk_embedded_step(ch_stepper *st, double t, double h, const double *x,
+                               const double *y, double *xn, double *yn, const double *e5,
+                               const double *e3, double *err5, double *err3)
+{
+    ch_status r = erk_trial(st, t, h, x, y, xn, yn);
+    if (r)
+        return r;
+    const erk_state *e = st->impl;
+    const int n = st->sys->n, k = st->sys->k, s = ((const ch_butcher *)st->method->data)->stages;
+    for (int q = 0; q < n + k; q++) {
+        const double *K = q < n ? e->kx : e->ky;
+        const int dim = q < n ? n : k, c = q < n ? q : q - n;
+        double v5 = 0.0, v3 = 0.0;
+        for (int i = 0; i < s; i++) {
+            v5 += e5[i] * K[i * dim + c];
+            v3 += e3[i] * K[i * dim + c];
+        }
+        err5[q] = v5;
+        err3[q] = v3;
+    }
+    return CH_OK;
+}
+
+void ch_erk_embedded_accept(ch_stepper *st, const double *xn, const double *yn)
+{
+    erk_accept(st->impl, st->sys->n, st->sys->k, xn, yn);
 }
 
 static ch_status erk_step(ch_stepper *st, double t, double h, const double *x, const double *y,
