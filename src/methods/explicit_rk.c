@@ -42,8 +42,8 @@ static ch_status erk_create(ch_stepper *st)
     e->last = ch_calloc((size_t)(n + k), sizeof(double));
     e->comp = ch_calloc((size_t)(n + k), sizeof(double));
     e->trial = ch_calloc((size_t)(n + k), sizeof(double));
-    if (!e->last || !e->comp || !e->trial || !e->kx || !e->ky || !e->xs || !e->ys || !e->a_start || !e->a_col || !e->a_val ||
-        !e->b_col || !e->b_val)
+    if (!e->last || !e->comp || !e->trial || !e->kx || !e->ky || !e->xs || !e->ys ||
+        !e->a_start || !e->a_col || !e->a_val || !e->b_col || !e->b_val)
         return CH_ENOMEM;
     int count = 0;
     for (int i = 0; i < s; i++) {
@@ -94,8 +94,8 @@ static void erk_destroy(ch_stepper *st)
 
 /* out = base + sum_l (h w_l) K[col_l]: the sum in the order of the tableau's columns, as in
  * base + h w_1 K_1 + h w_2 K_2 + ... (so the rounding is that of the textbook loop). */
-static inline void erk_combine(int dim, const double *base, double h, const int *col, const double *w,
-                        int count, const double *K, double *out)
+static inline void erk_combine(int dim, const double *base, double h, const int *col,
+                               const double *w, int count, const double *K, double *out)
 {
     if (count == 0) {
         memcpy(out, base, sizeof(double) * (size_t)dim);
