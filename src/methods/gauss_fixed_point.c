@@ -168,7 +168,6 @@ static ch_status fp_step(ch_stepper *st, double t, double h, const double *x, co
                                "%s: the fixed-point iteration did not converge in %d sweeps at "
                                "t = %.17g, h = %g (residual of the stages %.3e): too stiff for "
                                "it at this step; a smaller h or a gauss*-newton method",
-                               st->method->name, it, t, h, dn); a smaller h or a gauss*-newton method",
                                st->method->name, it, t, h, dn);
     /* z + sum_i L_i with the error of the last addition carried along (Kahan): the term is
      * this stepper's own when the step starts from the state it returned last. */
