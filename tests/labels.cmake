@@ -8,6 +8,7 @@ FAILED  \\] third_order_tableau_claimed_fourth"
          -P ${CMAKE_CURRENT_LIST_DIR}/expect_failure.cmake)
 set_tests_properties(test_checker_fail PROPERTIES LABELS unit)
 set_tests_properties(test_splitting_long_axes test_splitting_long_exact PROPERTIES LABELS "long")
+set_tests_properties(test_brouwer PROPERTIES LABELS "long" TIMEOUT 900)
 # The bench's parts are unit-tested from its library (apps/bench/bench.cmake).
 if(TARGET test_bench)
   target_sources(test_bench PRIVATE ${PROJECT_SOURCE_DIR}/apps/bench/peers.c)

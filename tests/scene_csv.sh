@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
-# Every shipped scene (and the built-in default) gives the CSV it gave before the model
-# descriptor: the SHA-256 of `chetayev run SCENE` at the scene's own settings, recorded in
-# tests/scene_csv.sha256 from the program as it was before the change (same compiler flags,
-# -ffp-contract=off; a different libm may change the last bits of sin/cos and so these sums).
+# Every shipped scene (and the built-in default) gives the CSV it gave before: the SHA-256 of
+# `chetayev run SCENE` at the scene's own settings, in tests/scene_csv.sha256 (same compiler
+# flags, -ffp-contract=off; a different libm may change the last bits of sin/cos and so these
+# sums). First recorded from the program before the model descriptor, which left every CSV
+# bit-identical; recorded again after the explicit RK update became compensated (issue 13),
+# which moves rk4's last bits: largest change 2e-14 on the default top, 1.2e-8 on the
+# separatrix, where the motion amplifies round-off. A change of these sums must be explained.
 set -u
 prog=$1
 src=$2

@@ -111,13 +111,19 @@ static void every_method_converges_at_its_order(void **state)
     load(&inst);
     double ref[3];
     reference_direction(1.0, ref);
-    int tested = 0;
+    int tested = 0, beyond_eighth = 0;
     for (int i = 0; i < ch_method_count(); i++) {
         const ch_method *m = ch_method_at(i);
         ch_stepper *s = NULL;
         if (ch_stepper_create(m, inst.system, &s, NULL) != CH_OK)
             continue;
         ch_stepper_destroy(s);
+        /* orders above 8 leave no three halvings between their asymptotic range and the
+         * round-off floor here; test_gauss_fixed_point measures them on refinements by 2^(1/4) */
+        if (m->order > 8) {
+            beyond_eighth++;
+            continue;
+        }
         /* steps where the error is asymptotic yet above round-off: (h w)^p from 1e-3 down */
         const double h0 = m->order <= 2 ? 0.01 : m->order <= 4 ? 0.05 : 0.25;
         double hs[4], errs[4];
@@ -135,6 +141,8 @@ static void every_method_converges_at_its_order(void **state)
         tested++;
     }
     assert_true(tested >= 10);
+    print_message("orders fitted for %d methods; %d of order above 8 left to "
+                  "test_gauss_fixed_point\n", tested, beyond_eighth);
     ch_model_instance_free(&inst);
 }
 

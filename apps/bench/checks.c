@@ -1,6 +1,6 @@
 /* The bench's own checks (every mode, the smoke test included): every solver produced finite
  * figures, and fixed-step methods of order p show a work-precision slope of at least p - 0.3
- * (DESIGN.md sec. 6) on the short horizon. */
+ * (p - 0.7 from order 10; docs/design.md sec. 6.2) on the short horizon. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
@@ -81,7 +81,8 @@ static int check_slope(const scene_bench *B, int si, double floor, FILE *f)
     if (!verdict) {
         fprintf(f, "CHECK FAILED %s %s: work-precision slope %.2f over %d points, order %d needs "
                    ">= %.1f\n",
-                sc->name, sv->name, slope, used, sv->order, sv->order - 0.3);
+                sc->name, sv->name, slope, used, sv->order,
+                sv->order - bench_order_slack(sv->order));
         return 1;
     }
     fprintf(f, "check %s %s: order %d, slope %.2f over %d points: ok%s\n", sc->name, sv->name,

@@ -62,8 +62,11 @@ void bench_track_finish(bench_track *tr, double t);
 double bench_slope(int n, const double *h, const double *err, double lo, double hi, int tail,
                    int *used);
 
+/* The slope shortfall below its order a method may show (0.3; 0.7 from order 10 on). */
+double bench_order_slack(int order);
+
 /* The order check of the smoke test: 1 when the slope (bench_slope over the same arguments)
- * is at least order - 0.3 (DESIGN.md sec. 6), 0 when it is below, -1 when fewer than three
+ * is at least order - bench_order_slack(order) (docs/design.md sec. 6.2), 0 when it is below, -1 when fewer than three
  * points leave no slope. *slope and *used (may be NULL) get the fit. */
 int bench_order_ok(int n, const double *h, const double *err, double lo, double hi, int tail,
                    int order, double *slope, int *used);

@@ -22,5 +22,6 @@
 #include "chetayev/model.h"
 #include "chetayev/events.h"
 #include "chetayev/ensemble.h"
+#include "chetayev/adaptive.h"
 
 #endif

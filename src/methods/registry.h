@@ -10,6 +10,7 @@
     X(ch_method_rk4)                                                                           \
     X(ch_method_rk4_normalize)                                                                 \
     X(ch_method_rk8)                                                                           \
+    X(ch_method_dop853)                                                                        \
     X(ch_method_rkmk1)                                                                         \
     X(ch_method_rkmk2)                                                                         \
     X(ch_method_rkmk3)                                                                         \
@@ -21,6 +22,14 @@
     X(ch_method_gauss2)                                                                        \
     X(ch_method_gauss4)                                                                        \
     X(ch_method_gauss6)                                                                        \
+    X(ch_method_gauss8)                                                                        \
+    X(ch_method_gauss10)                                                                       \
+    X(ch_method_gauss12)                                                                       \
+    X(ch_method_gauss14)                                                                       \
+    X(ch_method_gauss16)                                                                       \
+    X(ch_method_gauss2_newton)                                                                 \
+    X(ch_method_gauss4_newton)                                                                 \
+    X(ch_method_gauss6_newton)                                                                 \
     X(ch_method_split_lie)                                                                     \
     X(ch_method_split_axes)                                                                    \
     X(ch_method_split_exact)                                                                   \
