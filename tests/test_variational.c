@@ -236,6 +236,14 @@ static void test_gauss2_quadratic_invariants(void **state)
     check_quadratic("gauss2");
 }
 
+/* The simplified-Newton variants promise the same (their own stopping tolerance, 1e-15). */
+static void test_gauss_newton_quadratic_invariants(void **state)
+{
+    (void)state;
+    check_quadratic("gauss4-newton");
+    check_quadratic("gauss6-newton");
+}
+
 /* ---- reversibility ------------------------------------------------------------------------ */
 
 static void test_symmetric_reversible(void **state)
@@ -725,6 +733,7 @@ int main(void)
         cmocka_unit_test(test_lgvi_area_off_axis),
         cmocka_unit_test(test_lgvi_energy_bounded),
         cmocka_unit_test(test_gauss2_quadratic_invariants),
+        cmocka_unit_test(test_gauss_newton_quadratic_invariants),
         cmocka_unit_test(test_gauss4_quadratic_invariants),
         cmocka_unit_test(test_gauss6_quadratic_invariants),
         cmocka_unit_test(test_symmetric_reversible),
