@@ -373,7 +373,7 @@ static void time_dependent_system_at_the_methods_order(void **state)
             beyond_eighth++;
             continue;
         }
-        /* Known open issue (docs/hard-cases.md, "Open"): on this time-dependent top the
+        /* Known open issue (docs/methods-variational.md, "Open"): on this time-dependent top the
          * eighth-order LGVI composition's error falls from 1.1e-5 (h = 0.25) to a plateau of
          * 4e-11 .. 8e-11 from h = 0.125 down, independent of h: no order can be fitted until
          * that floor is explained. Counted, not hidden. */
