@@ -44,7 +44,7 @@ int ch_gauss_coefficients_compute(int s, ch_gauss_coefficients *g)
     for (int i = 0; i < s; i++) {
         /* the i-th root from the top, x = cos(pi (i + 3/4) / (s + 1/2)) to start (A & S
          * 22.16.6), converges in a few Newton steps */
-        long double x = cosl(pi * (i + 0.75L) / (s + 0.5L)), p, dp;
+        long double x = cosl(pi * (i + 0.75L) / (s + 0.5L)), p, dp, last = INFINITY;
         int it = 0;
         for (; it < 50; it++) {
             legendre(s, x, &p, &dp);
@@ -52,6 +52,12 @@ int ch_gauss_coefficients_compute(int s, ch_gauss_coefficients *g)
             x -= dx;
             if (fabsl(dx) <= 4 * LDBL_EPSILON)
                 break;
+            /* a correction that no longer shrinks: x is at the working precision (long double
+             * may be evaluated in double, as under valgrind, where 4 LDBL_EPSILON is out of
+             * reach) */
+            if (it >= 2 && fabsl(dx) >= last && fabsl(dx) <= 1e-12L)
+                break;
+            last = fabsl(dx);
         }
         if (it == 50)
             return -1;
