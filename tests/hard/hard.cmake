@@ -9,7 +9,10 @@ add_test(NAME test_hard_checker_fail COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET
          -DARGS=--checker-fail -DEXIT=255
          "-DMATCH=bytes of 0x[0-9a-f]+ and 0x[0-9a-f]+ differ;FAILED  \\] contract_checker_fails"
          -P ${CMAKE_CURRENT_LIST_DIR}/../expect_failure.cmake)
-set_tests_properties(test_hard_checker_fail PROPERTIES LABELS unit)
+# The control's failed assertion leaves its run by cmocka's longjmp, abandoning that run's
+# stepper: under AddressSanitizer the leak report would replace the exit status it checks.
+set_tests_properties(test_hard_checker_fail PROPERTIES LABELS unit
+                     ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 
 # The long runs (1e7 steps per method, Kovalevskaya 1e6), split over eight processes: method i
 # runs in shard i % 8, small enough that ctest -j2 keeps both cores busy to the end.
