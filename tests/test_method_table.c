@@ -17,6 +17,7 @@ enum {
     F_PROJECTION = CH_METHOD_PROJECTION,
     F_MOMENTUM = CH_METHOD_MOMENTUM,
     F_COMPOSITION = CH_METHOD_COMPOSITION,
+    F_ENERGY = CH_METHOD_ENERGY,
     N_EXP_ACTION = CH_NEED_EXP_ACTION,
     N_CONSTANT_STRUCTURE = CH_NEED_CONSTANT_STRUCTURE,
     N_MECHANICAL = CH_NEED_MECHANICAL,
@@ -25,7 +26,8 @@ enum {
     N_PROJECTION = CH_NEED_PROJECTION,
     N_LIE_ALGEBRA = CH_NEED_LIE_ALGEBRA,
     N_EXP_FLOW = CH_NEED_EXP_FLOW,
-    N_HAMEL_LAGRANGIAN = CH_NEED_HAMEL_LAGRANGIAN
+    N_HAMEL_LAGRANGIAN = CH_NEED_HAMEL_LAGRANGIAN,
+    N_FIRST_INTEGRALS = CH_NEED_FIRST_INTEGRALS
 };
 
 /* Shorthands for the classes that repeat. */
@@ -108,6 +110,15 @@ static const row table[] = {
     {"dg-gonzalez", 2, 1, F_SYMMETRIC, 0},
     {"dg-gonzalez-yoshida4", 4, 3, F_SYMMETRIC | F_COMPOSITION, 0},
     {"dg-gonzalez-kahanli6", 6, 9, F_SYMMETRIC | F_COMPOSITION, 0},
+    /* the projections keep the base's group action and momenta, and H*; the standard one
+     * loses the base's symmetry (and, with it, symplecticity either way) */
+    {"split-axes-project", 2, 1, F_GROUP | F_MOMENTUM | F_ENERGY, SPLIT_NEEDS | N_FIRST_INTEGRALS},
+    {"split-axes-sproject", 2, 1, F_SYMMETRIC | F_GROUP | F_MOMENTUM | F_ENERGY,
+     SPLIT_NEEDS | N_FIRST_INTEGRALS},
+    {"split-sym-yoshida4-project", 4, 1, F_GROUP | F_MOMENTUM | F_ENERGY,
+     SPLIT_NEEDS | N_FIRST_INTEGRALS},
+    {"split-sym-yoshida4-sproject", 4, 1, F_SYMMETRIC | F_GROUP | F_MOMENTUM | F_ENERGY,
+     SPLIT_NEEDS | N_FIRST_INTEGRALS},
 };
 enum { TABLE_ROWS = sizeof table / sizeof table[0] };
 

@@ -29,10 +29,12 @@ static void splitting_orders_on_the_heavy_top(void **state)
         CH_ASSERT_ORDER(p, m->order); /* docs/design.md sec. 6.2 */
         tested++;
     }
-    /* coverage matches the registry: every method needing pieces is a splitting measured here */
+    /* coverage matches the registry: every method needing pieces is a splitting measured here
+     * (the projections of splittings, which need first integrals too: test_projection.c) */
     int with_pieces = 0;
     for (int i = 0; i < ch_method_count(); i++)
-        with_pieces += (ch_method_at(i)->needs & CH_NEED_PIECES) != 0;
+        with_pieces += (ch_method_at(i)->needs & CH_NEED_PIECES) &&
+                       !(ch_method_at(i)->needs & CH_NEED_FIRST_INTEGRALS);
     assert_int_equal(tested, with_pieces);
 }
 

@@ -157,11 +157,13 @@ static void copied_system_behaves_as_itself(void **state)
         const ch_system *sys[2] = {&fresh, &copy};
         ch_stepper *st = NULL;
         /* split-exact and its compositions need an exact kinetic piece, split-sym and its
-         * compositions the symmetric-top pieces: refused for both */
+         * compositions the symmetric-top pieces, the projections declared first integrals:
+         * refused for both */
         if (ch_stepper_create(m, &fresh, &st, NULL) == CH_EUNSUPPORTED) {
             assert_int_equal(ch_stepper_create(m, &copy, &st, NULL), CH_EUNSUPPORTED);
             assert_true(strncmp(m->name, "split-exact", 11) == 0 ||
-                        strncmp(m->name, "split-sym", 9) == 0 || ch_test_nonholonomic_only(m));
+                        strncmp(m->name, "split-sym", 9) == 0 || ch_test_nonholonomic_only(m) ||
+                        (m->needs & CH_NEED_FIRST_INTEGRALS));
             continue;
         }
         ch_stepper_destroy(st);
@@ -187,7 +189,10 @@ static void copied_system_behaves_as_itself(void **state)
 }
 
 /* The same for the heavy top: its system copied with ctx pointing to a body with g = 5 runs as
- * that body, with every method (its pieces and mechanical split read the body through ctx). */
+ * that body, with every method (its pieces and mechanical split read the body through ctx),
+ * except the projections: the first integrals were declared for the original system, so the
+ * copy is refused by them, saying so (a copy pointing to a body that keeps less would
+ * otherwise be projected onto integrals it does not have). */
 static void copied_heavy_top_behaves_as_itself(void **state)
 {
     (void)state;
@@ -205,6 +210,15 @@ static void copied_heavy_top_behaves_as_itself(void **state)
             continue;
         double xs[2][4], ys[2][3];
         const ch_system *sys[2] = {&b.system, &copy};
+        if (m->needs & CH_NEED_FIRST_INTEGRALS) {
+            ch_stepper *st = NULL;
+            ch_error err;
+            assert_int_equal(ch_stepper_create(m, &b.system, &st, &err), CH_OK);
+            ch_stepper_destroy(st);
+            assert_int_equal(ch_stepper_create(m, &copy, &st, &err), CH_EUNSUPPORTED);
+            assert_non_null(strstr(err.message, "declared for another system"));
+            continue;
+        }
         for (int j = 0; j < 2; j++) {
             ch_stepper *st = NULL;
             ch_error err;

@@ -75,7 +75,8 @@ int bench_chetayev_solver(const ch_method *m, const bench_scene *sc, bench_solve
     snprintf(sv->name, sizeof sv->name, "%s", m->name);
     sv->kind = BENCH_CHETAYEV;
     sv->order = m->order;
-    sv->bounded_energy = (m->flags & (CH_METHOD_SYMPLECTIC | CH_METHOD_QUADRATIC)) != 0;
+    sv->bounded_energy =
+        (m->flags & (CH_METHOD_SYMPLECTIC | CH_METHOD_QUADRATIC | CH_METHOD_ENERGY)) != 0;
     sv->method = m;
     sv->impl = st;
     sv->run = chetayev_run;

@@ -51,9 +51,9 @@ static void print_methods(const ch_system *sys)
         ch_stepper *s = NULL;
         ch_status st = ch_stepper_create(m, sys, &s, &e);
         if (st == CH_OK)
-            printf("  %-26s supported\n", m->name);
+            printf("  %-28s supported\n", m->name);
         else
-            printf("  %-26s not supported: %s\n", m->name, e.message);
+            printf("  %-28s not supported: %s\n", m->name, e.message);
         ch_stepper_destroy(s);
     }
 }

@@ -96,12 +96,12 @@ static int cmd_methods(int argc, char **argv)
         printf("reference:  %s\n", m->reference);
         return 0;
     }
-    printf("%-24s %5s %6s  %-56s %s\n", "name", "order", "stages", "properties", "summary");
+    printf("%-28s %5s %6s  %-56s %s\n", "name", "order", "stages", "properties", "summary");
     for (int i = 0; i < ch_method_count(); i++) {
         const ch_method *m = ch_method_at(i);
         char flags[160];
         ch_method_flags_string(m->flags, flags, sizeof flags);
-        printf("%-24s %5d %6d  %-56s %s\n", m->name, m->order, m->stages, flags, m->summary);
+        printf("%-28s %5d %6d  %-56s %s\n", m->name, m->order, m->stages, flags, m->summary);
     }
     return 0;
 }

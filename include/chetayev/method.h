@@ -21,7 +21,8 @@ enum ch_method_flag {
     CH_METHOD_QUADRATIC = 1u << 4,   /* preserves every quadratic invariant exactly */
     CH_METHOD_PROJECTION = 1u << 5,  /* projects onto the constraint manifold after a step */
     CH_METHOD_MOMENTUM = 1u << 6,    /* preserves the momentum maps (Casimirs, area integral) */
-    CH_METHOD_COMPOSITION = 1u << 7  /* a composition of a base method with a weight table */
+    CH_METHOD_COMPOSITION = 1u << 7, /* a composition of a base method with a weight table */
+    CH_METHOD_ENERGY = 1u << 8       /* keeps H* exactly (to its solver's round-off) */
 };
 
 /* Capabilities of a system that a method needs. */
@@ -41,7 +42,9 @@ enum ch_method_need {
      * square full basis (N = n), linear quasi-velocities and constraints (no voronets,
      * velocity or time operator), no forces, the kinetic metric and lagrangian_gradient
      * (include/chetayev/hamel.h; the discrete Lagrange-d'Alembert methods, rdla). */
-    CH_NEED_HAMEL_LAGRANGIAN = 1u << 8
+    CH_NEED_HAMEL_LAGRANGIAN = 1u << 8,
+    /* sys->first_integrals with energy declared (the projection methods) */
+    CH_NEED_FIRST_INTEGRALS = 1u << 9
 };
 
 /* Work counters of a stepper. */

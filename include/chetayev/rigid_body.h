@@ -115,6 +115,10 @@ typedef struct ch_rigid_body {
      * T + V (set when H* is T + V plus terms that have pieces of their own). */
     ch_system piece_system;
     ch_system system;
+    /* What system.first_integrals points to: H* when the model keeps it and the momenta
+     * (the free body's three components of the absolute angular momentum R y, the heavy
+     * top's vertical one y . gamma) when the model keeps the area (no rotating frame). */
+    ch_first_integrals first_integrals;
 } ch_rigid_body;
 
 /* Validates the parameters (positive finite inertia obeying A + B >= C and cyclic, equality

@@ -79,6 +79,24 @@ typedef enum ch_piece_kind {
     CH_PIECE_KINETIC_REMAINDER = 6 /* T_R = T - T_sym, a rotation about body axis `axis` */
 } ch_piece_kind;
 
+/* First integrals a system declares, for the methods that keep them exactly by projection
+ * (src/methods/projection.c, the *-project methods). energy non-zero: H* is a first integral
+ * (H* must not depend on t; the projection methods refuse a system with forces or a time
+ * operator).
+ * n_momenta conserved momenta linear in y, J_j = sum_s a[j*k + s] y_s, with the rows a(t, x)
+ * given by momenta (the cotangent lifts of the system's symmetries: for the heavy top, the
+ * vertical gamma of the area integral y . gamma). ch_system_check verifies every declared
+ * integral along the right-hand side (ch_check_report.first_integrals). */
+typedef struct ch_first_integrals {
+    int energy;
+    int n_momenta; /* 0 .. k */
+    int (*momenta)(void *ctx, double t, const double *x, double *a);
+    /* The system they were declared for: they are used and checked only while a system's
+     * ctx and callbacks are that system's (as ch_system.rhs_system), so a copy of a model's
+     * system with a force added or H* wrapped declares nothing. NULL: always used. */
+    const struct ch_system *system;
+} ch_first_integrals;
+
 struct ch_system;
 
 /* A piece of H* whose flow is known exactly: flow advances (x, y) in place by time h from t.
@@ -172,6 +190,9 @@ typedef struct ch_system {
      * relative to the increment (for the quaternion lambda (x) (exp(xi) - 1), with
      * cos - 1 = -sin^2 / (1 + cos)); must be the same map as exp_action. */
     int (*exp_action_increment)(void *ctx, const double *xi, const double *x, double *dx);
+    /* Optional: the first integrals the system declares (see ch_first_integrals); NULL: none
+     * declared (the *-project methods refuse the system). */
+    const ch_first_integrals *first_integrals;
 } ch_system;
 
 /* Checks that a system description is complete and its dimensions are in range. */
@@ -211,6 +232,9 @@ typedef struct ch_check_report {
     double quasi_inverse;       /* |f(t, x, F(t, x, eta)) - eta| and |(df/dxdot) F - I| */
     /* |rhs - the generic right-hand side| of a system with a fused rhs in use (-1: none) */
     double rhs;
+    /* the rates |dH* / dt| (with energy declared) and |dJ_j / dt| of the declared momenta
+     * along the right-hand side, by central differences (-1: no first integrals declared) */
+    double first_integrals;
 } ch_check_report;
 
 /* Relative tolerance of ch_system_check's verdict: each mismatch must be at most

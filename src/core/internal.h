@@ -133,6 +133,15 @@ ch_status ch_system_check_kinds(const ch_system *sys, double t, const double *x,
                                 const double *y, unsigned kinds, int trials, int flow_steps,
                                 ch_check_report *report, ch_error *err);
 
+/* The system's declared first integrals while they describe it (the callbacks are still
+ * those of first_integrals->system), else NULL. */
+const ch_first_integrals *ch_first_integrals_in_use(const ch_system *sys);
+
+/* max(*mismatch, |dI/dt|) over the declared first integrals I at (t, x, y), the rate along
+ * the right-hand side by central differences; *scale grows to their sizes. */
+ch_status ch_first_integrals_mismatch(const ch_system *sys, double t, const double *x,
+                                      const double *y, double *mismatch, double *scale);
+
 /* The one so(3) detector: k = 3 and the constant table is exactly c_rs^m = epsilon_rsm (the
  * rigid body's), the case with closed forms (cross products, Rodrigues' exponential). */
 int ch_structure_is_so3(int k, const double *c);

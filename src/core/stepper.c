@@ -96,6 +96,26 @@ ch_status ch_method_supports(const ch_method *m, const ch_system *sys, ch_error 
         return ch_error_set(err, CH_EUNSUPPORTED,
                             "%s needs a projection onto the constraints, which %s lacks",
                             m->name, sname);
+    if (m->needs & CH_NEED_FIRST_INTEGRALS) {
+        const ch_first_integrals *fi = ch_first_integrals_in_use(sys);
+        const char *why = sys->forces          ? "it has non-potential forces"
+                          : sys->time_operator ? "it has a time operator X_0"
+                          : !fi && sys->first_integrals
+                              ? "its first integrals were declared for another system (the ctx "
+                                "or a callback differs from first_integrals->system's: a copy), "
+                                "so they do not describe it"
+                          : !fi ? "it declares no first integrals (ch_system.first_integrals)"
+                          : !fi->energy        ? "it does not declare H* conserved"
+                          : fi->n_momenta >= sys->k
+                              ? "its declared momenta fix y (n_momenta = k): no direction is left "
+                                "to correct H* at fixed momenta"
+                              : NULL;
+        if (why)
+            return ch_error_set(err, CH_EUNSUPPORTED,
+                                "%s projects onto the level set of a conserved H* and of the "
+                                "declared momenta; %s is refused: %s",
+                                m->name, sname, why);
+    }
     return CH_OK;
 }
 
@@ -107,7 +127,8 @@ const char *ch_method_flags_string(unsigned flags, char *buf, size_t len)
     } names[] = {{CH_METHOD_EXPLICIT, "explicit"},       {CH_METHOD_SYMMETRIC, "symmetric"},
                  {CH_METHOD_SYMPLECTIC, "symplectic"},   {CH_METHOD_GROUP, "group"},
                  {CH_METHOD_QUADRATIC, "quadratic"},     {CH_METHOD_PROJECTION, "projection"},
-                 {CH_METHOD_MOMENTUM, "momentum"},       {CH_METHOD_COMPOSITION, "composition"}};
+                 {CH_METHOD_MOMENTUM, "momentum"},       {CH_METHOD_COMPOSITION, "composition"},
+                 {CH_METHOD_ENERGY, "energy"}};
     if (!buf || len == 0)
         return "";
     buf[0] = '\0';

@@ -54,6 +54,12 @@ ch_status ch_system_validate(const ch_system *sys, ch_error *err)
     if (sys->n_invariants < 0 || (sys->n_invariants > 0 && !sys->invariants))
         return ch_error_set(err, CH_EDIM, "n_invariants = %d without an invariants callback",
                             sys->n_invariants);
+    const ch_first_integrals *fi = sys->first_integrals;
+    if (fi && (fi->n_momenta < 0 || fi->n_momenta > sys->k || (fi->n_momenta && !fi->momenta)))
+        return ch_error_set(err, CH_EDIM,
+                            "first_integrals: n_momenta = %d (0 .. k = %d, with a momenta "
+                            "callback)",
+                            fi->n_momenta, sys->k);
     return ch_hamel_validate(sys, err);
 }
 
@@ -214,12 +220,9 @@ typedef struct eval_scratch {
     double c[CH_MAX_K * CH_MAX_K * CH_MAX_K], c0[CH_MAX_K * CH_MAX_K];
 } eval_scratch;
 
-int ch_system_fused(const ch_system *sys)
+/* Whether sys still describes the equations of o (NULL: any): what the generic path reads. */
+static int same_equations(const ch_system *sys, const ch_system *o)
 {
-    if (!sys->rhs)
-        return 0;
-    const ch_system *o = sys->rhs_system;
-    /* what the generic path reads: the right-hand side must still be the one rhs stands for */
     return !o || (sys->ctx == o->ctx && sys->n == o->n && sys->k == o->k &&
                   sys->operators == o->operators && sys->time_operator == o->time_operator &&
                   sys->structure_constants == o->structure_constants &&
@@ -227,6 +230,18 @@ int ch_system_fused(const ch_system *sys)
                   sys->structure == o->structure && sys->hamiltonian == o->hamiltonian &&
                   sys->forces == o->forces && sys->operator_action == o->operator_action &&
                   sys->hamel == o->hamel);
+}
+
+int ch_system_fused(const ch_system *sys)
+{
+    /* the right-hand side must still be the one rhs stands for */
+    return sys->rhs && same_equations(sys, sys->rhs_system);
+}
+
+const ch_first_integrals *ch_first_integrals_in_use(const ch_system *sys)
+{
+    const ch_first_integrals *fi = sys->first_integrals;
+    return fi && same_equations(sys, fi->system) ? fi : NULL;
 }
 
 ch_status ch_system_rhs(const ch_system *sys, double t, const double *x, const double *y,
@@ -567,15 +582,16 @@ static ch_status check_verdict(const ch_system *sys, ch_check_report *rep, ch_er
         "commutators [X_r, X_s] against c_rs^m X_m", "commutators [X_0, X_s] against c_0s^m X_m",
         "eta against dH*/dy", "X_s H* against differences of H*",
         "exp action against the operators' flow", "operator action against F eta",
-        "fused rhs against the generic right-hand side"};
+        "fused rhs against the generic right-hand side",
+        "declared first integrals' rate of change along the flow"};
     const double figure[] = {rep->commutator, rep->commutator_0, rep->eta,
                              rep->XH,         rep->exp_action,   rep->operator_action,
-                             rep->rhs};
+                             rep->rhs,        rep->first_integrals};
     rep->tolerance = CH_CHECK_TOLERANCE * rep->scale;
     char list[240] = "";
     size_t used = 0;
     int failed = 0;
-    for (int i = 0; i < 7; i++) {
+    for (int i = 0; i < 8; i++) {
         /* negative: not checked; NaN fails */
         if (figure[i] < 0.0 || figure[i] <= rep->tolerance)
             continue;
@@ -655,6 +671,13 @@ ch_status ch_system_check_kinds(const ch_system *sys, double t, const double *x,
         st = check_at(sys, t, xq, yq, kinds, flow_steps, w, report);
     }
     ch_free(w);
+    report->first_integrals = -1.0;
+    for (int trial = 0; trial < trials && trial < 4 && !st && ch_first_integrals_in_use(sys);
+         trial++) {
+        trial_state(sys, x, y, trial, xq, yq);
+        st = ch_first_integrals_mismatch(sys, t, xq, yq, &report->first_integrals,
+                                         &report->scale);
+    }
     if (st)
         return ch_error_set(err, st, "a system callback failed during the check");
     return check_verdict(sys, report, err);
@@ -672,6 +695,7 @@ ch_status ch_system_check(const ch_system *sys, double t, const double *x, const
         return ch_error_set(err, CH_ENONFINITE, "check state is not finite");
     if (sys->hamel) {
         report->rhs = -1.0;
+        report->first_integrals = -1.0; /* the projection methods refuse these systems */
         st = ch_hamel_check(sys, t, x, y, report, err);
         return st || !ch_system_fused(sys) ? st : hamel_fused_check(sys, t, x, y, report, err);
     }

@@ -37,7 +37,11 @@
     X(ch_method_split_sym)                                                                     \
     X(ch_method_dg_gonzalez)                                                                   \
     X(ch_method_split_axes_plain)                                                              \
-    CH_COMPOSITION_LIST(X, CH_COMPOSITION_ENTRY)
+    CH_COMPOSITION_LIST(X, CH_COMPOSITION_ENTRY)                                               \
+    X(ch_method_split_axes_project)                                                            \
+    X(ch_method_split_axes_sproject)                                                           \
+    X(ch_method_split_sym_yoshida4_project)                                                    \
+    X(ch_method_split_sym_yoshida4_sproject)
 
 /* Compositions of a symmetric second-order base with a table (src/methods/composition.h), one
  * line each: C(X, base descriptor, "base name", table, base flags, base needs) defines the

@@ -339,20 +339,18 @@ static inline ch_status seq_run_dims(ch_stepper *st, const ch_split_seq *seq, co
     }
     st->counters.hamiltonian_evals += kicks;
     st->counters.exp_evals += (unsigned long)seq->n - kicks;
-    /* the step's result start + (d + comp); comp carried only when this step continues from
-     * the state the last one returned (a state passed in is finite, so == is identity) */
-    int continued = w->owned;
-    for (int q = 0; q < n; q++)
-        continued &= x[q] == w->last[q];
-    for (int q = 0; q < k; q++)
-        continued &= y[q] == w->last[n + q];
-    const double keep = continued ? 1.0 : 0.0;
+    /* the step's result start + (d + comp), each component's comp carried while that component
+     * is the one the last step returned (a state passed in is finite, so == is identity): a
+     * wrapper that moves y alone (the projections) keeps the carry of x */
+    const double carry = w->owned ? 1.0 : 0.0;
     for (int q = 0; q < n; q++) {
+        const double keep = x[q] == w->last[q] ? carry : 0.0;
         const double a = dx[q] + keep * w->comp[q], v = x[q] + a;
         w->trial[q] = (x[q] - v) + a;
         xn[q] = v;
     }
     for (int q = 0; q < k; q++) {
+        const double keep = y[q] == w->last[n + q] ? carry : 0.0;
         const double a = dy[q] + keep * w->comp[n + q], v = y[q] + a;
         w->trial[n + q] = (y[q] - v) + a;
         yn[q] = v;

@@ -253,6 +253,24 @@ static int rb_invariants(void *ctx, double t, const double *x, const double *y, 
     return 0;
 }
 
+/* The gradients in y of the conserved momenta: the absolute angular momentum R(lambda) y has
+ * the rows of R (e_i rotated into the body: R^T e_i), of which gravity leaves the vertical
+ * one, gamma = R^T e_3, the area integral's. */
+static int rb_momenta(void *ctx, double t, const double *x, double *a)
+{
+    const ch_rigid_body *rb = ctx;
+    (void)t;
+    if (rb->first_integrals.n_momenta == 1) {
+        ch_quat_vertical(x, a);
+        return 0;
+    }
+    for (int i = 0; i < 3; i++) {
+        const double e[3] = {i == 0, i == 1, i == 2};
+        ch_quat_rotate_inverse(x, e, a + 3 * i);
+    }
+    return 0;
+}
+
 /* Equal moments up to the rounding of inputs written to about 15 digits. */
 static int close_to(double a, double b) { return fabs(a - b) <= 1e-12 * (fabs(a) + fabs(b)); }
 
@@ -384,6 +402,18 @@ ch_status ch_rigid_body_init_in_frame(ch_rigid_body *rb, const ch_rigid_body_par
     s->n_invariants = ni;
     s->invariant_names = rb->invariant_names;
     s->invariants = rb_invariants;
+    /* The declared first integrals are what the model keeps (rb_keeping.c): the area needs
+     * gamma fixed in the frame of the equations, so a rotating frame declares none. */
+    if (ch_rigid_body_invariant_kept(rb, CH_RB_ENERGY, NULL, 0) == CH_RB_KEPT &&
+        !s->time_operator && !s->forces) {
+        rb->first_integrals.energy = 1;
+        if (!rotating && ch_rigid_body_invariant_kept(rb, CH_RB_AREA, NULL, 0) == CH_RB_KEPT) {
+            rb->first_integrals.n_momenta = rb->n_effects == 0 ? 3 : 1;
+            rb->first_integrals.momenta = rb_momenta;
+        }
+        rb->first_integrals.system = s;
+        s->first_integrals = &rb->first_integrals;
+    }
     /* the written-out right-hand side covers the free body and gravity alone; with a frame or
      * a gauge the model leaves the generic path in charge */
     if (rb->n_effects == 0 || s->hamiltonian == rb_hamiltonian_gravity) {
