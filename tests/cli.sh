@@ -66,6 +66,11 @@ for scene in "$src"/scenes/*.ini; do
     "$prog" check "$scene" >"$tmp/c.txt" 2>&1
     check "check $name" test $? -eq 0
 done
+# the heavy top declares H* and the area: check prints their rate, a projection runs on it
+"$prog" check "$src/scenes/heavy_top.ini" >"$tmp/c.txt" 2>&1
+check "check shows the declared first integrals" grep -q "declared first integrals" "$tmp/c.txt"
+"$prog" run "$src/scenes/heavy_top.ini" --method split-axes-sproject --duration 1 >"$tmp/p.csv"
+check "a projection method runs" test $? -eq 0
 printf '[body]\ninertia = 1 2 3\n[rotating_frame]\nomega = 1 x 0\n' >"$tmp/badframe.ini"
 "$prog" check "$tmp/badframe.ini" >/dev/null 2>"$tmp/bf.err"
 check "check rejects a bad frame" test $? -ne 0

@@ -20,6 +20,10 @@ static int report_line(double t, const ch_check_report *r, int ok)
            ok ? "ok" : "MISMATCH");
     if (r->commutator_0 >= 0.0)
         printf("  %-10s [X_0, X_s] against c_0s^m %.2e\n", "", r->commutator_0);
+    /* declared first integrals (ch_system.first_integrals): their rate along the flow */
+    if (r->first_integrals >= 0.0)
+        printf("  %-10s declared first integrals: rate along the flow %.2e\n", "",
+               r->first_integrals);
     /* a non-holonomic system's own checks (docs/hamel.md); -1: not checked */
     if (r->constrained_momenta >= 0.0 || r->chetayev >= 0.0 || r->quasi_inverse >= 0.0) {
         const double tol = r->tolerance;
