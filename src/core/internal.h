@@ -2,6 +2,7 @@
 #ifndef CH_INTERNAL_H
 #define CH_INTERNAL_H
 
+#include <float.h>
 #include <math.h>
 #include <stddef.h>
 
@@ -152,13 +153,15 @@ int ch_structure_is_so3(int k, const double *c);
 int ch_lu_factor(int d, double *A, int *piv);
 void ch_lu_apply(int d, const double *LU, const int *piv, double *b);
 
-/* True when every entry is finite. Inline: the driver checks every step's result. */
+/* True when every entry is finite. Inline: the driver checks every step's result. Without a
+ * branch per entry (|v| <= DBL_MAX is false for an infinity and for a NaN), so that a constant
+ * n gives a few vector compares. */
 static inline int ch_all_finite(int n, const double *v)
 {
+    int finite = 1;
     for (int i = 0; i < n; i++)
-        if (!isfinite(v[i]))
-            return 0;
-    return 1;
+        finite &= fabs(v[i]) <= DBL_MAX;
+    return finite;
 }
 
 #endif
