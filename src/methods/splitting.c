@@ -174,12 +174,16 @@ ch_status ch_split_seq_alloc(ch_split_seq *seq, int cap)
     seq->cap = cap;
     seq->stage = ch_calloc((size_t)(cap > 0 ? cap : 1), sizeof *seq->stage);
     seq->work = ch_calloc(1, sizeof *seq->work);
-    return seq->stage && seq->work ? CH_OK : CH_ENOMEM;
+    if (seq->work)
+        seq->work->flow = ch_calloc((size_t)(cap > 0 ? cap : 1), sizeof *seq->work->flow);
+    return seq->stage && seq->work && seq->work->flow ? CH_OK : CH_ENOMEM;
 }
 
 void ch_split_seq_free(ch_split_seq *seq)
 {
     ch_free(seq->stage);
+    if (seq->work)
+        ch_free(seq->work->flow);
     ch_free(seq->work);
     seq->stage = NULL;
     seq->work = NULL;
@@ -252,13 +256,61 @@ void ch_split_seq_reset(const ch_split_seq *seq)
         seq->work->owned = 0;
 }
 
-/* True when every entry is finite (v - v is 0 exactly then, NaN otherwise). */
-static inline int finite_all(int m, const double *v)
+/* Resolves the sequence's flows against sys (the pieces of an immutable system do not change,
+ * so once per system: a stepper runs one system). */
+static void seq_bind(const ch_split_seq *seq, const ch_system *sys)
 {
-    double z = 0.0;
-    for (int q = 0; q < m; q++)
-        z += v[q] - v[q];
-    return z == 0.0;
+    ch_split_work *w = seq->work;
+    w->kicks = 0;
+    for (int i = 0; i < seq->n; i++) {
+        const ch_split_stage *sg = &seq->stage[i];
+        const ch_piece *pc = &sys->pieces[sg->piece];
+        w->kicks += pc->kind == CH_PIECE_POTENTIAL;
+        w->flow[i] = (ch_split_flow){pc,
+                                     !seq->plain && pc->increment_flow &&
+                                             pc->flow == pc->increment_of
+                                         ? pc->increment_flow
+                                         : NULL,
+                                     pc->system_flow,
+                                     pc->flow,
+                                     sg->a,
+                                     sg->time};
+    }
+    w->bound = sys;
+}
+
+/* Counts the flows run (kicks as Hamiltonian evaluations, the others as exp evaluations):
+ * all of them, or up to and including the failed flow `failed`. */
+static void seq_count(ch_stepper *st, const ch_split_seq *seq, int failed)
+{
+    const ch_split_work *w = seq->work;
+    unsigned long ran = (unsigned long)seq->n, kicks = (unsigned long)w->kicks;
+    if (failed >= 0) {
+        ran = (unsigned long)failed + 1;
+        kicks = 0;
+        for (int i = 0; i <= failed; i++)
+            kicks += w->flow[i].piece->kind == CH_PIECE_POTENTIAL;
+    }
+    st->counters.hamiltonian_evals += kicks;
+    st->counters.exp_evals += ran - kicks;
+}
+
+static ch_status flow_failed(ch_stepper *st, const ch_split_seq *seq, int i, double tau,
+                             double hh)
+{
+    seq_count(st, seq, i);
+    const ch_piece *pc = seq->work->flow[i].piece;
+    return ch_stepper_fail(st, CH_ECALLBACK,
+                           "the flow of piece %s failed at t = %.17g (flow %d of %d, time %.17g)",
+                           pc->name ? pc->name : "?", tau, i + 1, seq->n, hh);
+}
+
+/* The in-place flow of f. */
+static inline int flow_in_place(const ch_system *sys, const ch_split_flow *f, double tau,
+                                double hh, double *xn, double *yn)
+{
+    return f->system_flow ? f->system_flow(sys, f->piece, tau, hh, xn, yn)
+                          : f->flow(sys->ctx, f->piece, tau, hh, xn, yn);
 }
 
 /* The flows in place on (xn, yn), one rounding of the state per flow. */
@@ -267,28 +319,18 @@ static inline ch_status seq_run_plain(ch_stepper *st, const ch_split_seq *seq, c
                                       const double *y, double *xn, double *yn)
 {
     const ch_system *sys = st->sys;
+    const ch_split_flow *flow = seq->work->flow;
     for (int q = 0; q < n; q++)
         xn[q] = x[q];
     for (int q = 0; q < k; q++)
         yn[q] = y[q];
-    unsigned long kicks = 0;
     for (int i = 0; i < seq->n; i++) {
-        const ch_split_stage *sg = &seq->stage[i];
-        const ch_piece *pc = &sys->pieces[sg->piece];
-        kicks += (unsigned long)(pc->kind == CH_PIECE_POTENTIAL);
-        const double tau = t + sg->time * h;
-        if (pc->system_flow ? pc->system_flow(sys, pc, tau, sg->a * h, xn, yn)
-                            : pc->flow(sys->ctx, pc, tau, sg->a * h, xn, yn)) {
-            st->counters.hamiltonian_evals += kicks;
-            st->counters.exp_evals += (unsigned long)(i + 1) - kicks;
-            return ch_stepper_fail(st, CH_ECALLBACK,
-                                   "the flow of piece %s failed at t = %.17g (flow %d of %d, "
-                                   "time %.17g)",
-                                   pc->name ? pc->name : "?", tau, i + 1, seq->n, sg->a * h);
-        }
+        const ch_split_flow *f = &flow[i];
+        const double tau = t + f->time * h, hh = f->a * h;
+        if (flow_in_place(sys, f, tau, hh, xn, yn))
+            return flow_failed(st, seq, i, tau, hh);
     }
-    st->counters.hamiltonian_evals += kicks;
-    st->counters.exp_evals += (unsigned long)seq->n - kicks;
+    seq_count(st, seq, -1);
     return CH_OK;
 }
 
@@ -299,9 +341,12 @@ static inline ch_status seq_run_dims(ch_stepper *st, const ch_split_seq *seq, co
                                      const double *y, double *xn, double *yn)
 {
     const ch_system *sys = st->sys;
+    ch_split_work *w = seq->work;
+    if (w->bound != sys)
+        seq_bind(seq, sys);
     if (seq->plain)
         return seq_run_plain(st, seq, n, k, t, h, x, y, xn, yn);
-    ch_split_work *w = seq->work;
+    const ch_split_flow *flow = w->flow;
     double *dx = w->d, *dy = w->d + n;
     for (int q = 0; q < n + k; q++)
         w->d[q] = 0.0;
@@ -309,62 +354,59 @@ static inline ch_status seq_run_dims(ch_stepper *st, const ch_split_seq *seq, co
         xn[q] = x[q];
     for (int q = 0; q < k; q++)
         yn[q] = y[q];
-    unsigned long kicks = 0;
     for (int i = 0; i < seq->n; i++) {
-        const ch_split_stage *sg = &seq->stage[i];
-        const ch_piece *pc = &sys->pieces[sg->piece];
-        kicks += (unsigned long)(pc->kind == CH_PIECE_POTENTIAL);
-        const double tau = t + sg->time * h, hh = sg->a * h;
-        int fail;
-        if (pc->increment_flow && pc->flow == pc->increment_of) {
-            fail = pc->increment_flow(sys, pc, tau, hh, xn, yn, dx, dy);
-        } else {
-            fail = pc->system_flow ? pc->system_flow(sys, pc, tau, hh, xn, yn)
-                                   : pc->flow(sys->ctx, pc, tau, hh, xn, yn);
-            /* d as the state's difference (exact within a factor 2, Sterbenz): no better than
-             * the state for this piece, no worse for the others */
-            for (int q = 0; q < n; q++)
-                dx[q] = xn[q] - x[q];
-            for (int q = 0; q < k; q++)
-                dy[q] = yn[q] - y[q];
+        const ch_split_flow *f = &flow[i];
+        const double tau = t + f->time * h, hh = f->a * h;
+        if (f->increment) {
+            if (f->increment(sys, f->piece, tau, hh, xn, yn, dx, dy))
+                return flow_failed(st, seq, i, tau, hh);
+            continue;
         }
-        if (fail) {
-            st->counters.hamiltonian_evals += kicks;
-            st->counters.exp_evals += (unsigned long)(i + 1) - kicks;
-            return ch_stepper_fail(st, CH_ECALLBACK,
-                                   "the flow of piece %s failed at t = %.17g (flow %d of %d, "
-                                   "time %.17g)",
-                                   pc->name ? pc->name : "?", tau, i + 1, seq->n, hh);
-        }
+        if (flow_in_place(sys, f, tau, hh, xn, yn))
+            return flow_failed(st, seq, i, tau, hh);
+        /* d as the state's difference (exact within a factor 2, Sterbenz): no better than
+         * the state for this piece, no worse for the others */
+        for (int q = 0; q < n; q++)
+            dx[q] = xn[q] - x[q];
+        for (int q = 0; q < k; q++)
+            dy[q] = yn[q] - y[q];
     }
-    st->counters.hamiltonian_evals += kicks;
-    st->counters.exp_evals += (unsigned long)seq->n - kicks;
+    seq_count(st, seq, -1);
     /* the step's result start + (d + comp), each component's comp carried while that component
      * is the one the last step returned (a state passed in is finite, so == is identity): a
-     * wrapper that moves y alone (the projections) keeps the carry of x */
+     * wrapper that moves y alone (the projections) keeps the carry of x. The result and its
+     * error go to the slot 1 - cur, kept (cur flipped) when the result is finite (v - v is 0
+     * exactly then, NaN otherwise): a non-finite result fails the step (the stepper checks
+     * it), and the carried comp stays for a retry. */
+    const int cur = w->cur;
+    /* restrict: the caller's start and result, and the work's arrays, are distinct (the
+     * running state in xn would otherwise have overwritten the start) */
+    const double *restrict x0 = x, *restrict y0 = y, *restrict d = w->d;
+    const double *restrict comp = w->comp[cur], *restrict last = w->last[cur];
+    double *restrict trial = w->comp[1 - cur], *restrict next = w->last[1 - cur];
+    double *restrict x1 = xn, *restrict y1 = yn;
     const double carry = w->owned ? 1.0 : 0.0;
+    double z = 0.0;
     for (int q = 0; q < n; q++) {
-        const double keep = x[q] == w->last[q] ? carry : 0.0;
-        const double a = dx[q] + keep * w->comp[q], v = x[q] + a;
-        w->trial[q] = (x[q] - v) + a;
-        xn[q] = v;
+        const double keep = carry * (double)(x0[q] == last[q]);
+        const double a = d[q] + keep * comp[q], v = x0[q] + a;
+        trial[q] = (x0[q] - v) + a;
+        next[q] = v;
+        x1[q] = v;
+        z += v - v;
     }
     for (int q = 0; q < k; q++) {
-        const double keep = y[q] == w->last[n + q] ? carry : 0.0;
-        const double a = dy[q] + keep * w->comp[n + q], v = y[q] + a;
-        w->trial[n + q] = (y[q] - v) + a;
-        yn[q] = v;
+        const double keep = carry * (double)(y0[q] == last[n + q]);
+        const double a = d[n + q] + keep * comp[n + q], v = y0[q] + a;
+        trial[n + q] = (y0[q] - v) + a;
+        next[n + q] = v;
+        y1[q] = v;
+        z += v - v;
     }
-    /* a non-finite result fails the step (the stepper checks it): keep comp for a retry */
-    if (!finite_all(n, xn) || !finite_all(k, yn))
-        return CH_OK;
-    for (int q = 0; q < n + k; q++)
-        w->comp[q] = w->trial[q];
-    for (int q = 0; q < n; q++)
-        w->last[q] = xn[q];
-    for (int q = 0; q < k; q++)
-        w->last[n + q] = yn[q];
-    w->owned = 1;
+    if (z == 0.0) {
+        w->cur = 1 - cur;
+        w->owned = 1;
+    }
     return CH_OK;
 }
 

@@ -28,16 +28,38 @@ typedef struct ch_split_stage {
     double time;
 } ch_split_stage;
 
+/* One flow of a sequence resolved against the system it runs on (once, at its first run):
+ * the piece, which of its functions runs it, and the stage's coefficients, so that a flow in
+ * the step costs one indirect call and no look-up. */
+typedef struct ch_split_flow {
+    const ch_piece *piece;
+    /* the increment form when the runner sums increments and the piece has one in use
+     * (increment_flow while flow is increment_of), else NULL */
+    int (*increment)(const ch_system *sys, const ch_piece *piece, double t, double h, double *x,
+                     double *y, double *dx, double *dy);
+    /* else the in-place flow: system_flow when the piece has one, else flow with the ctx */
+    int (*system_flow)(const ch_system *sys, const ch_piece *piece, double t, double h,
+                       double *x, double *y);
+    int (*flow)(void *ctx, const ch_piece *piece, double t, double h, double *x, double *y);
+    double a, time;
+} ch_split_flow;
+
 /* The runner's compensated sum (Kahan, incremental form: Sofroniou & Spaletta, Optim.
  * Methods Softw. 20 (2005) 597; Hairer, Lubich & Wanner GNI sec. VIII.5): the flows advance
  * the running state in place (what the next flow sees) and sum their increments into d
  * (n + k); the step's result is start + (d + comp), one rounding of the state per step instead
  * of one per flow, with the rounding error of that addition kept in comp and carried to the
- * next step when it starts from this step's result (last). */
+ * next step when it starts from this step's result (last). Two of comp and last: the carried
+ * ones at index cur, the step's own at 1 - cur until the step is kept (cur flips). */
 typedef struct ch_split_work {
-    int owned; /* last and comp belong to the state this sequence returned last */
-    double d[CH_MAX_N + CH_MAX_K], comp[CH_MAX_N + CH_MAX_K], trial[CH_MAX_N + CH_MAX_K];
-    double last[CH_MAX_N + CH_MAX_K];
+    int owned; /* last[cur] and comp[cur] belong to the state this sequence returned last */
+    int cur;
+    double d[CH_MAX_N + CH_MAX_K], comp[2][CH_MAX_N + CH_MAX_K];
+    double last[2][CH_MAX_N + CH_MAX_K];
+    /* the flows resolved for system `bound` (cap of them), and how many are kicks */
+    const ch_system *bound;
+    ch_split_flow *flow;
+    int kicks;
 } ch_split_work;
 
 /* A sequence of flows with room for cap of them. */

@@ -7,6 +7,7 @@
 #include "chetayev/pieces.h"
 #include "chetayev/quaternion.h"
 #include "internal.h"
+#include "quaternion_inline.h"
 #include "rb_effect.h"
 
 /* The exact flow of T_a = y_a^2 / 2 I_a (what ch_piece_axis_flow computes from the system's
@@ -91,30 +92,34 @@ RB_AXIS_INCREMENT(1)
 RB_AXIS_INCREMENT(2)
 #undef RB_AXIS_INCREMENT
 
-/* The kick y <- y - h X V(t, x), its increment -h X V added to dy (when not NULL). */
+/* The kick of gravity alone: ch_piece_kick_increment with rb_potential's X V written out (the
+ * same operations, so the same bits; y + (-d) is y - d), its increment -h X V added to dy
+ * (when not NULL). */
+static inline void gravity_kick(ch_rigid_body *rb, double h, const double *x, double *y,
+                                double *dy)
+{
+    const double *w = rb->weight_moment;
+    double g[3];
+    if (rb->count_effects)
+        rb->effect_calls[0]++;
+    ch_quat_vertical_inline(x, g);
+    const double d0 = -(h * (0.0 + (w[1] * g[2] - w[2] * g[1])));
+    const double d1 = -(h * (0.0 + (w[2] * g[0] - w[0] * g[2])));
+    const double d2 = -(h * (0.0 + (w[0] * g[1] - w[1] * g[0])));
+    y[0] += d0;
+    y[1] += d1;
+    y[2] += d2;
+    if (dy) {
+        dy[0] += d0;
+        dy[1] += d1;
+        dy[2] += d2;
+    }
+}
+
+/* The kick y <- y - h X V(t, x) of any potential effects, its increment -h X V added to dy
+ * (when not NULL). */
 static int kick(ch_rigid_body *rb, double t, double h, const double *x, double *y, double *dy)
 {
-    if (rb->n_effects == 1 && rb->effects[0] == &ch_rb_effect_gravity) {
-        /* gravity alone: ch_piece_kick_increment with rb_potential's X V written out (the
-         * same operations, so the same bits; y + (-d) is y - d) */
-        const double *w = rb->weight_moment;
-        double g[3];
-        if (rb->count_effects)
-            rb->effect_calls[0]++;
-        ch_quat_vertical(x, g);
-        const double d0 = -(h * (0.0 + (w[1] * g[2] - w[2] * g[1])));
-        const double d1 = -(h * (0.0 + (w[2] * g[0] - w[0] * g[2])));
-        const double d2 = -(h * (0.0 + (w[0] * g[1] - w[1] * g[0])));
-        y[0] += d0;
-        y[1] += d1;
-        y[2] += d2;
-        if (dy) {
-            dy[0] += d0;
-            dy[1] += d1;
-            dy[2] += d2;
-        }
-        return 0;
-    }
     double scratch[3] = {0};
     return ch_piece_kick_increment(&rb->piece_system, t, h, x, y, dy ? dy : scratch) != CH_OK;
 }
@@ -132,6 +137,27 @@ static int rb_piece_kick(void *ctx, const ch_piece *piece, double t, double h, d
 {
     (void)piece;
     return kick(ctx, t, h, x, y, NULL);
+}
+
+/* The same for a body whose only effect is gravity (chosen when the pieces are attached: the
+ * effects do not change after), without the general path's look-ups. */
+static int rb_gravity_kick_increment(const ch_system *sys, const ch_piece *piece, double t,
+                                     double h, double *x, double *y, double *dx, double *dy)
+{
+    (void)piece;
+    (void)t;
+    (void)dx;
+    gravity_kick(sys->ctx, h, x, y, dy);
+    return 0;
+}
+
+static int rb_piece_gravity_kick(void *ctx, const ch_piece *piece, double t, double h,
+                                 double *x, double *y)
+{
+    (void)piece;
+    (void)t;
+    gravity_kick(ctx, h, x, y, NULL);
+    return 0;
 }
 
 static int rb_piece_free_body(void *ctx, const ch_piece *piece, double t, double h, double *x,
@@ -162,7 +188,11 @@ void ch_rb_attach_pieces(ch_rigid_body *rb)
     int n = 0, potentials = 0;
     for (int e = 0; e < rb->n_effects; e++)
         potentials += rb->effects[e]->potential != NULL;
-    if (potentials > 0)
+    const int gravity_only = rb->n_effects == 1 && rb->effects[0] == &ch_rb_effect_gravity;
+    if (potentials > 0 && gravity_only)
+        p[n++] = (ch_piece){"V", CH_PIECE_POTENTIAL, -1, rb_piece_gravity_kick, 0.0, NULL,
+                            rb_gravity_kick_increment, rb_piece_gravity_kick};
+    else if (potentials > 0)
         p[n++] = (ch_piece){"V", CH_PIECE_POTENTIAL, -1, rb_piece_kick, 0.0, NULL,
                             rb_kick_increment, rb_piece_kick};
     for (int a = 0; a < 3; a++)
