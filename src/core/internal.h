@@ -2,7 +2,6 @@
 #ifndef CH_INTERNAL_H
 #define CH_INTERNAL_H
 
-#include <float.h>
 #include <math.h>
 #include <stddef.h>
 
@@ -154,14 +153,14 @@ int ch_lu_factor(int d, double *A, int *piv);
 void ch_lu_apply(int d, const double *LU, const int *piv, double *b);
 
 /* True when every entry is finite. Inline: the driver checks every step's result. Without a
- * branch per entry (|v| <= DBL_MAX is false for an infinity and for a NaN), so that a constant
- * n gives a few vector compares. */
+ * branch per entry: v - v is 0 exactly for a finite v and NaN for an infinity or a NaN, and a
+ * sum of them is 0 exactly when every term is. */
 static inline int ch_all_finite(int n, const double *v)
 {
-    int finite = 1;
+    double z = 0.0;
     for (int i = 0; i < n; i++)
-        finite &= fabs(v[i]) <= DBL_MAX;
-    return finite;
+        z += v[i] - v[i];
+    return z == 0.0;
 }
 
 #endif

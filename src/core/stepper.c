@@ -535,11 +535,14 @@ ch_status ch_integrate(ch_stepper *s, double *t, double t1, double h, double *x,
     long every = obs && obs->every > 0 ? obs->every : 1;
     if (obs && obs->fn && obs->fn(obs->ctx, t0, x, y))
         return CH_OK;
+    const double step = dir * h;
+    /* ti = t0 + dir i h, computed once per step: the end of step i is the start of step i + 1 */
+    double ti = t0;
     for (long i = 0; i < nsteps; i++) {
-        double ti = t0 + dir * (double)i * h;
+        const int final = i == nsteps - 1;
         /* the last step from the count, not from t1 - ti: where h is below the spacing of
          * doubles near t0, ti is rounded and t1 - ti would be a step of the wrong size (or 0) */
-        double hi = (i == nsteps - 1) ? dir * (fabs(span) - (double)i * h) : dir * h;
+        double hi = final ? dir * (fabs(span) - (double)i * h) : step;
         double tc = ti;
         /* the first step checks the state; later ones start from a state the last step
          * checked (the observer sees it read-only) */
@@ -551,9 +554,10 @@ ch_status ch_integrate(ch_stepper *s, double *t, double t1, double h, double *x,
             ch_stepper_fail(s, st, "step %ld at t = %.17g: %s", i + 1, ti, inner);
             return st;
         }
-        *t = (i == nsteps - 1) ? t1 : t0 + dir * (double)(i + 1) * h;
-        if (obs && obs->fn && ((i + 1) % every == 0 || i == nsteps - 1))
-            if (obs->fn(obs->ctx, *t, x, y))
+        ti = final ? t1 : t0 + dir * (double)(i + 1) * h;
+        *t = ti;
+        if (obs && obs->fn && ((i + 1) % every == 0 || final))
+            if (obs->fn(obs->ctx, ti, x, y))
                 return CH_OK;
     }
     return CH_OK;
