@@ -111,6 +111,9 @@ static inline void erk_combine(const int m, const double *restrict base, double 
     const double f0 = h * w[0];
     for (int q = 0; q < m; q++)
         out[q] = base[q] + f0 * K0[q];
+    /* (the common one-term stage, e.g. every stage of rk4, without the set-up of the loop) */
+    if (count == 1)
+        return;
     for (int l = 1; l < count; l++) {
         const double *Kl = K + (size_t)col[l] * m;
         const double f = h * w[l];
