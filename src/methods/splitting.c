@@ -243,6 +243,8 @@ void ch_split_seq_finish(ch_split_seq *seq)
         seq->stage[w++] = cur;
     }
     seq->n = w;
+    if (seq->work)
+        seq->work->bound = NULL; /* resolved again at the next run */
     double time = 0.0;
     for (int i = 0; i < seq->n; i++) {
         seq->stage[i].time = time;
