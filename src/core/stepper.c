@@ -415,9 +415,10 @@ static inline int candidate_finite(const ch_stepper *s, const int n, const int k
  * method's step into the stepper's candidate, checked, then copied out. */
 static ch_status step_valid(ch_stepper *s, double *t, double h, double *x, double *y)
 {
-    const int n = s->sys->n, k = s->sys->k;
     s->message[0] = '\0';
     ch_status st = s->method->step(s, *t, h, x, y, s->x_new, s->y_new);
+    /* read after the call: nothing to keep in a register across it */
+    const int n = s->sys->n, k = s->sys->k;
     if (!st && !(n == 4 && k == 3 ? candidate_finite(s, 4, 3) : candidate_finite(s, n, k)))
         st = ch_stepper_fail(s, CH_ENONFINITE,
                              "%s step of h = %g from t = %.17g produced a non-finite state",
