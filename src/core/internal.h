@@ -152,13 +152,15 @@ int ch_structure_is_so3(int k, const double *c);
 int ch_lu_factor(int d, double *A, int *piv);
 void ch_lu_apply(int d, const double *LU, const int *piv, double *b);
 
-/* True when every entry is finite. Inline: the driver checks every step's result. */
+/* True when every entry is finite. Inline: the driver checks every step's result. Without a
+ * branch per entry: v - v is 0 exactly for a finite v and NaN for an infinity or a NaN, and a
+ * sum of them is 0 exactly when every term is. */
 static inline int ch_all_finite(int n, const double *v)
 {
+    double z = 0.0;
     for (int i = 0; i < n; i++)
-        if (!isfinite(v[i]))
-            return 0;
-    return 1;
+        z += v[i] - v[i];
+    return z == 0.0;
 }
 
 #endif
