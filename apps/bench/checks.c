@@ -7,6 +7,9 @@
 
 #include "run.h"
 
+/* The longest run the slope check reads (its floor assumes ~1e5 flows a run). */
+#define BENCH_SLOPE_MAX_STEPS 100000L
+
 /* Whether a successful run's figures are all finite (those the scene has). */
 static int finite_point(const bench_scene *sc, const bench_point *pt)
 {
@@ -59,9 +62,12 @@ static int check_slope(const scene_bench *B, int si, double floor, FILE *f)
     const bench_solver *sv = &B->sv[si];
     const bench_series *S = &B->shortw[si];
     double h[BENCH_MAX_POINTS], e[BENCH_MAX_POINTS];
+    /* runs of more than BENCH_SLOPE_MAX_STEPS steps are left out: their round-off is no longer
+     * below the floor (the uncompensated fused-strang reaches 2.3e-11 on the free body at
+     * 1.3e6 steps, which --long's budgets sweep to, and read slope 1.26 over its last points) */
     for (int i = 0; i < S->n; i++) {
         h[i] = S->p[i].param;
-        e[i] = S->p[i].r.status ? NAN : S->p[i].err;
+        e[i] = S->p[i].r.status || S->p[i].r.steps > BENCH_SLOPE_MAX_STEPS ? NAN : S->p[i].err;
     }
     int used = 0;
     double slope;
