@@ -7,8 +7,9 @@
 
 #include "run.h"
 
-/* The longest run the slope check reads (its floor assumes ~1e5 flows a run). */
-#define BENCH_SLOPE_MAX_STEPS 100000L
+/* Round-off a step that the slope check allows for, on states of size ~1: half an ulp, added
+ * without compensation (the fused kernels: 1.8e-17 a step on the free body). */
+#define BENCH_ROUNDOFF_PER_STEP 1e-16
 
 /* Whether a successful run's figures are all finite (those the scene has). */
 static int finite_point(const bench_scene *sc, const bench_point *pt)
@@ -62,12 +63,17 @@ static int check_slope(const scene_bench *B, int si, double floor, FILE *f)
     const bench_solver *sv = &B->sv[si];
     const bench_series *S = &B->shortw[si];
     double h[BENCH_MAX_POINTS], e[BENCH_MAX_POINTS];
-    /* runs of more than BENCH_SLOPE_MAX_STEPS steps are left out: their round-off is no longer
-     * below the floor (the uncompensated fused-strang reaches 2.3e-11 on the free body at
-     * 1.3e6 steps, which --long's budgets sweep to, and read slope 1.26 over its last points) */
+    /* an error within the round-off its run can have accumulated (BENCH_ROUNDOFF_PER_STEP a
+     * step) is left out: --long's budgets sweep to millions of steps, where the uncompensated
+     * fused-strang reaches 2.3e-11 on the free body at 1.3e6 steps and read slope 1.26 over
+     * its last points, while euler on the fast top is asymptotic only from 1e5 steps on
+     * (0.11 .. 2.7e-3 over 6e4 .. 2.6e6 steps), so a cap on the steps would not do */
     for (int i = 0; i < S->n; i++) {
-        h[i] = S->p[i].param;
-        e[i] = S->p[i].r.status || S->p[i].r.steps > BENCH_SLOPE_MAX_STEPS ? NAN : S->p[i].err;
+        const bench_point *pt = &S->p[i];
+        h[i] = pt->param;
+        e[i] = pt->r.status || pt->err <= BENCH_ROUNDOFF_PER_STEP * (double)pt->r.steps
+                   ? NAN
+                   : pt->err;
     }
     int used = 0;
     double slope;
