@@ -2,14 +2,16 @@
  * figures, and fixed-step methods of order p show a work-precision slope of at least p - 0.3
  * (p - 0.7 from order 10; docs/design.md sec. 6.2) on the short horizon. */
 #define _POSIX_C_SOURCE 200809L
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 
 #include "run.h"
 
-/* Round-off a step that the slope check allows for, on states of size ~1: half an ulp, added
- * without compensation (the fused kernels: 1.8e-17 a step on the free body). */
-#define BENCH_ROUNDOFF_PER_STEP 1e-16
+/* Round-off a step that the slope check allows for: ten roundings, added without compensation
+ * (the fused kernels: 1.8e-17 a step on the free body, 2.4e-16 on the fast top, whose spin of
+ * 50 rad/s turns the state by h |y| a step: 2.2e-10 after 9.3e5 steps). */
+#define BENCH_ROUNDOFF_PER_STEP (10.0 * DBL_EPSILON)
 
 /* Whether a successful run's figures are all finite (those the scene has). */
 static int finite_point(const bench_scene *sc, const bench_point *pt)
@@ -66,7 +68,7 @@ static int check_slope(const scene_bench *B, int si, double floor, FILE *f)
     /* an error within the round-off its run can have accumulated (BENCH_ROUNDOFF_PER_STEP a
      * step) is left out: --long's budgets sweep to millions of steps, where the uncompensated
      * fused-strang reaches 2.3e-11 on the free body at 1.3e6 steps and read slope 1.26 over
-     * its last points, while euler on the fast top is asymptotic only from 1e5 steps on
+     * its last points, 2.2e-10 on the fast top at 9.3e5 (slope 1.36), while euler on the fast top is asymptotic only from 1e5 steps on
      * (0.11 .. 2.7e-3 over 6e4 .. 2.6e6 steps), so a cap on the steps would not do */
     for (int i = 0; i < S->n; i++) {
         const bench_point *pt = &S->p[i];
