@@ -193,14 +193,36 @@ static void declarations_are_checked(void **state)
     assert_true(r.first_integrals > 1e3 * r.tolerance);
     print_message("  e3 declared a momentum: %s\n", err.message);
 
-    /* a body spun in a rotating frame: the model declares no momenta there */
+    /* a top in a frame turning about the vertical keeps the area (the absolute vertical
+     * momentum, with t in its gradient): declared, verified by the check, and kept by a
+     * projection as the splitting keeps it (a projection along eta alone moves it by
+     * nu |eta . gamma| a step, 1e-6 and more) */
     ch_rigid_body spun;
     ch_rigid_body_params p = rb.params;
     ch_rb_frames fr = {0};
     fr.rotating.enabled = 1;
     fr.rotating.omega[2] = 0.7;
     assert_int_equal(ch_rigid_body_init_in_frame(&spun, &p, &fr, &err), CH_OK);
-    assert_true(!spun.system.first_integrals || spun.first_integrals.n_momenta == 0);
+    assert_non_null(spun.system.first_integrals);
+    assert_int_equal(spun.first_integrals.n_momenta, 1);
+    double xs[4], ys[3];
+    assert_int_equal(ch_rigid_body_state(&spun, x0, (double[3]){1.0, 0.5, 0.3}, xs, ys, &err),
+                     CH_OK);
+    assert_int_equal(ch_system_check(&spun.system, 0.0, xs, ys, &r, &err), CH_OK);
+    assert_true(r.first_integrals >= 0.0 && r.first_integrals <= r.tolerance);
+    double v0[8], v1[8], t = 0.0;
+    assert_int_equal(ch_system_invariants(&spun.system, 0.0, xs, ys, v0), CH_OK);
+    ch_stepper *st = make_stepper(ch_method_find("split-axes-project"), &spun.system);
+    assert_int_equal(ch_integrate(st, &t, 100.0, 0.05, xs, ys, NULL), CH_OK);
+    assert_int_equal(ch_system_invariants(&spun.system, t, xs, ys, v1), CH_OK);
+    print_message("  rotating frame, 2000 steps: |dH| %.2e  |dA| %.2e\n",
+                  fabs(v1[CH_RB_ENERGY] - v0[CH_RB_ENERGY]), fabs(v1[CH_RB_AREA] - v0[CH_RB_AREA]));
+    /* the base alone holds 9.7e-13 of area round-off here (its frame piece has no increment
+     * form: split-axes without projection, same run): 100 times that; a direction along eta
+     * moves the area by 1e-6 a step. H*: the projection's round-off, 100 eps sqrt(2000). */
+    CH_ASSERT_LE(fabs(v1[CH_RB_AREA] - v0[CH_RB_AREA]), 1e-10);
+    CH_ASSERT_LE(fabs(v1[CH_RB_ENERGY] - v0[CH_RB_ENERGY]), 100.0 * DBL_EPSILON * sqrt(2000.0));
+    ch_stepper_destroy(st);
 }
 
 /* Refusals name their reason: the free body's three momenta leave no direction; a copy of

@@ -116,8 +116,9 @@ typedef struct ch_rigid_body {
     ch_system piece_system;
     ch_system system;
     /* What system.first_integrals points to: H* when the model keeps it and the momenta
-     * (the free body's three components of the absolute angular momentum R y, the heavy
-     * top's vertical one y . gamma) when the model keeps the area (no rotating frame). */
+     * when the model keeps the area (a body without a gravity torque: the three components
+     * of the absolute angular momentum R y; the heavy top: the vertical one y . gamma, in a
+     * frame turning about the vertical with the absolute attitude at t). */
     ch_first_integrals first_integrals;
 } ch_rigid_body;
 

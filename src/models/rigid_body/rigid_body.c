@@ -255,18 +255,24 @@ static int rb_invariants(void *ctx, double t, const double *x, const double *y, 
 
 /* The gradients in y of the conserved momenta: the absolute angular momentum R(lambda) y has
  * the rows of R (e_i rotated into the body: R^T e_i), of which gravity leaves the vertical
- * one, gamma = R^T e_3, the area integral's. */
+ * one, gamma = R^T e_3, the area integral's. In a rotating frame R is the absolute attitude,
+ * the frame's at t composed with lambda (as rb_invariants has it). */
 static int rb_momenta(void *ctx, double t, const double *x, double *a)
 {
     const ch_rigid_body *rb = ctx;
-    (void)t;
+    double q[4] = {x[0], x[1], x[2], x[3]};
+    if (rb->frames.rotating.enabled) {
+        double attitude[4];
+        ch_rigid_body_frame_attitude(rb, t, attitude);
+        ch_quat_mul(attitude, x, q);
+    }
     if (rb->first_integrals.n_momenta == 1) {
-        ch_quat_vertical(x, a);
+        ch_quat_vertical(q, a);
         return 0;
     }
     for (int i = 0; i < 3; i++) {
         const double e[3] = {i == 0, i == 1, i == 2};
-        ch_quat_rotate_inverse(x, e, a + 3 * i);
+        ch_quat_rotate_inverse(q, e, a + 3 * i);
     }
     return 0;
 }
@@ -402,13 +408,19 @@ ch_status ch_rigid_body_init_in_frame(ch_rigid_body *rb, const ch_rigid_body_par
     s->n_invariants = ni;
     s->invariant_names = rb->invariant_names;
     s->invariants = rb_invariants;
-    /* The declared first integrals are what the model keeps (rb_keeping.c): the area needs
-     * gamma fixed in the frame of the equations, so a rotating frame declares none. */
+    /* The declared first integrals are what the model keeps (rb_keeping.c): H*, and the area
+     * (the absolute vertical momentum, also in a frame turning about the vertical) when it is
+     * kept; a body without gravity or a moving origin keeps all three absolute components. A
+     * projection must not move a kept momentum the splittings keep exactly, so every one the
+     * model keeps is declared. */
     if (ch_rigid_body_invariant_kept(rb, CH_RB_ENERGY, NULL, 0) == CH_RB_KEPT &&
         !s->time_operator && !s->forces) {
         rb->first_integrals.energy = 1;
-        if (!rotating && ch_rigid_body_invariant_kept(rb, CH_RB_AREA, NULL, 0) == CH_RB_KEPT) {
-            rb->first_integrals.n_momenta = rb->n_effects == 0 ? 3 : 1;
+        if (ch_rigid_body_invariant_kept(rb, CH_RB_AREA, NULL, 0) == CH_RB_KEPT) {
+            const int torque = p->gravity && p->mass != 0.0 && p->g != 0.0 &&
+                               (rc[0] != 0.0 || rc[1] != 0.0 || rc[2] != 0.0);
+            const int free_body = !torque && !accelerating;
+            rb->first_integrals.n_momenta = free_body ? 3 : 1;
             rb->first_integrals.momenta = rb_momenta;
         }
         rb->first_integrals.system = s;
