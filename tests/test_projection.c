@@ -26,6 +26,19 @@ static double area(const ch_system *sys, const double *x, const double *y)
     return v[CH_RB_AREA];
 }
 
+/* H* at (x0, y0) into *H0, and the widest residual the projection's stopping rule accepts
+ * there: 64 x its floor 8 eps (|H0| + sum |eta_s y_s|), the latter doubled for the states
+ * along the run. */
+static double acceptance(ch_rigid_body *rb, const double *x0, const double *y0, double *H0)
+{
+    double eta[3], XH[3];
+    assert_int_equal(rb->system.hamiltonian(rb, 0.0, x0, y0, H0, eta, XH), 0);
+    double ey = 0.0;
+    for (int s = 0; s < 3; s++)
+        ey += fabs(eta[s] * y0[s]);
+    return 64.0 * 8.0 * DBL_EPSILON * (fabs(*H0) + 2.0 * ey);
+}
+
 /* Symmetric projection keeps the base's order (Hairer 2000, Theorem 2.1); so does the
  * standard projection (Hairer, Lubich & Wanner Thm IV.4.?: the projection moves by the local
  * error). Observed by step halving against rk4 at h = 1e-4, as the splittings' orders. */
@@ -61,12 +74,8 @@ static void long_run_keeps_energy_area_norm(void **state)
     const double h = 0.1;
     for (int i = 0; i < N_PROJECTIONS; i++) {
         const ch_method *m = ch_method_find(projections[i]);
-        double x[4], y[3], eta[3], H0, XH[3];
-        assert_int_equal(rb.system.hamiltonian(&rb, 0.0, x0, y0, &H0, eta, XH), 0);
-        double ey = 0.0;
-        for (int s = 0; s < 3; s++)
-            ey += fabs(eta[s] * y0[s]);
-        const double accept = 64.0 * 8.0 * DBL_EPSILON * (fabs(H0) + 2.0 * ey);
+        double x[4], y[3], H0;
+        const double accept = acceptance(&rb, x0, y0, &H0);
         const double A0 = area(&rb.system, x0, y0);
         ch_stepper *st = make_stepper(m, &rb.system);
         memcpy(x, x0, sizeof x);
@@ -105,18 +114,14 @@ static void every_energy_method_keeps_it(void **state)
         const ch_method *m = ch_method_at(i);
         if (!(m->flags & CH_METHOD_ENERGY))
             continue;
-        double x[4], y[3], eta[3], H0, XH[3];
-        assert_int_equal(rb.system.hamiltonian(&rb, 0.0, x0, y0, &H0, eta, XH), 0);
-        double ey = 0.0;
-        for (int s = 0; s < 3; s++)
-            ey += fabs(eta[s] * y0[s]);
+        double x[4], y[3], H0;
+        const double accept = acceptance(&rb, x0, y0, &H0);
         ch_stepper *st = make_stepper(m, &rb.system);
         memcpy(x, x0, sizeof x);
         memcpy(y, y0, sizeof y);
         double t = 0.0;
         assert_int_equal(ch_integrate(st, &t, 1000.0, 0.05, x, y, NULL), CH_OK);
-        CH_ASSERT_LE(fabs(energy(&rb.system, x, y) - H0),
-                     64.0 * 8.0 * DBL_EPSILON * (fabs(H0) + 2.0 * ey));
+        CH_ASSERT_LE(fabs(energy(&rb.system, x, y) - H0), accept);
         ch_stepper_destroy(st);
         tested++;
     }
