@@ -40,7 +40,7 @@ static double acceptance(ch_rigid_body *rb, const double *x0, const double *y0, 
 }
 
 /* Symmetric projection keeps the base's order (Hairer 2000, Theorem 2.1); so does the
- * standard projection (Hairer, Lubich & Wanner Thm IV.4.?: the projection moves by the local
+ * standard projection (Hairer, Lubich & Wanner sec. IV.4: the projection moves by the local
  * error). Observed by step halving against rk4 at h = 1e-4, as the splittings' orders. */
 static void orders_are_the_bases(void **state)
 {
